@@ -1,0 +1,23 @@
+#include "blocksim/blocks/builtin.hpp"
+
+#include "blocksim/blocks/constant.hpp"
+#include "blocksim/blocks/gain.hpp"
+#include "blocksim/blocks/integrator.hpp"
+#include "blocksim/blocks/step.hpp"
+#include "blocksim/blocks/subsystem.hpp"
+#include "blocksim/blocks/sum.hpp"
+#include "blocksim/registry.hpp"
+
+namespace blocksim {
+
+void register_builtin_blocks(Registry& r) {
+  r.add<Inport>();
+  r.add<Outport>();
+  r.add<Constant>();
+  r.add<Step>();
+  r.add<Gain>();
+  r.add<Sum>();
+  r.add<Integrator>();
+}
+
+}  // namespace blocksim

@@ -1,0 +1,36 @@
+#include "blocksim/blocks/sum.hpp"
+
+namespace blocksim {
+
+const ParamTable<Sum::Params>& Sum::param_table() {
+  static const auto t =
+      ParamTable<Params>()
+          .string("signs", &Params::signs, "one '+' or '-' per input, '|' as spacer")
+          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+  return t;
+}
+
+Sum::Sum(const Params& p) : width_(p.width) {
+  for (char c : p.signs) {
+    if (c == '|' || c == ' ') continue;
+    if (c != '+' && c != '-')
+      throw ParamError("signs", std::string("unexpected character '") + c + "'",
+                       "use only '+', '-' and '|', e.g. \"+-\"");
+    signs_.push_back(c == '+' ? 1.0 : -1.0);
+  }
+  if (signs_.empty()) throw ParamError("signs", "needs at least one '+' or '-'");
+  if (signs_.size() > 64) throw ParamError("signs", "at most 64 inputs");
+  for (std::size_t i = 0; i < signs_.size(); ++i) add_input("u" + std::to_string(i + 1), width_);
+  add_output("y", width_);
+}
+
+void Sum::calc_output(const Context& ctx, int, double* y) const {
+  for (int k = 0; k < width_; ++k) y[k] = 0.0;
+  for (std::size_t i = 0; i < signs_.size(); ++i) {
+    const double* u = ctx.input(static_cast<int>(i));
+    const double s = signs_[i];
+    for (int k = 0; k < width_; ++k) y[k] += s * u[k];
+  }
+}
+
+}  // namespace blocksim

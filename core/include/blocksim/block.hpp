@@ -1,0 +1,124 @@
+// Block: an immutable description of
+//     dx/dt = f(t, x, xd, u),   y_p = g_p(t, x, xd, u)   for each output port p,
+// with optional zero crossings, time events, periodic sample hits and an accepted-step hook.
+//
+// Everything is declared in the constructor (ports, feedthrough, states, zero crossings, sample
+// times). The calc_* methods are const functions of the engine-owned Context: never cache in
+// members, CVODE evaluates at trial states and several runs may share one block.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "blocksim/context.hpp"
+
+namespace blocksim {
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Which inputs an output depends on at the same instant (direct feedthrough).
+class Feedthrough {
+ public:
+  static Feedthrough all() { return Feedthrough(true, {}); }
+  static Feedthrough none() { return Feedthrough(false, {}); }
+  static Feedthrough inputs(std::vector<int> ports) { return Feedthrough(false, std::move(ports)); }
+  bool is_all() const { return all_; }
+  const std::vector<int>& ports() const { return ports_; }
+
+ private:
+  Feedthrough(bool all, std::vector<int> ports) : all_(all), ports_(std::move(ports)) {}
+  bool all_;
+  std::vector<int> ports_;
+};
+
+struct InputPort {
+  std::string name;
+  int width = 1;
+  bool optional = false;  // may stay unconnected; then reads zeros and connected() is false
+};
+
+struct OutputPort {
+  std::string name;
+  int width = 1;
+  std::vector<int> feedthrough;  // input ports this output reads directly
+};
+
+enum class Crossing { Rising = 1, Falling = -1, Either = 0 };
+
+struct ZeroCrossing {
+  std::string name;
+  Crossing direction = Crossing::Either;
+};
+
+struct SampleTime {
+  double period = 0;
+  double offset = 0;
+};
+
+class Block {
+ public:
+  virtual ~Block() = default;
+  Block(const Block&) = delete;
+  Block& operator=(const Block&) = delete;
+
+  // --- Description, fixed at construction ---
+  const std::vector<InputPort>& inputs() const { return inputs_; }
+  const std::vector<OutputPort>& outputs() const { return outputs_; }
+  int input_index(std::string_view name) const;   // -1 when there is none
+  int output_index(std::string_view name) const;  // -1 when there is none
+  int num_states() const { return static_cast<int>(x0_.size()); }
+  const std::vector<double>& initial_states() const { return x0_; }
+  int num_discrete_states() const { return static_cast<int>(xd0_.size()); }
+  const std::vector<double>& initial_discrete_states() const { return xd0_; }
+  const std::vector<ZeroCrossing>& zero_crossings() const { return zero_crossings_; }
+  const std::vector<SampleTime>& sample_times() const { return sample_times_; }
+  bool wants_step_hook() const { return step_hook_; }
+  double max_step() const { return max_step_; }
+
+  // --- Behaviour, called by the engine ---
+  // y = output `port`, of width outputs()[port].width.
+  virtual void calc_output(const Context& ctx, int port, double* y) const = 0;
+  // dx/dt, num_states() values.
+  virtual void calc_derivatives(const Context& ctx, double* dx) const;
+  // g, one value per zero crossing; the engine locates sign changes to solver tolerance.
+  virtual void calc_zero_crossings(const Context& ctx, double* g) const;
+  // Called when zero crossing `index` fires; `rising` tells the direction of the crossing.
+  virtual void on_zero_crossing(int index, bool rising, EventContext& ctx) const;
+  // The time of this block's next pending time event (<= now: due now), or kInfinity.
+  virtual double next_time_event(const Context& ctx) const;
+  virtual void on_time_event(EventContext& ctx) const;
+  // Called at each hit of sample_times()[sample]: update discrete states from the inputs.
+  virtual void on_sample_hit(int sample, EventContext& ctx) const;
+  // Called once at the start time, before the first output is computed.
+  virtual void initialize(EventContext& ctx) const;
+  // Called after every accepted solver step (only when the block asked for it).
+  virtual void on_step_accepted(const Context& ctx, Work& work) const;
+  // Per-run storage; nullptr when the block needs none.
+  virtual std::unique_ptr<Work> make_work() const;
+
+ protected:
+  Block() = default;
+  int add_input(std::string name, int width = 1, bool optional = false);
+  int add_output(std::string name, int width = 1, Feedthrough ft = Feedthrough::all());
+  // Appends continuous states; returns the offset of the first one in x().
+  int add_states(const std::vector<double>& initial);
+  int add_discrete_states(const std::vector<double>& initial);
+  int add_zero_crossing(std::string name, Crossing direction = Crossing::Either);
+  int add_sample_time(double period, double offset = 0.0);
+  void request_step_hook() { step_hook_ = true; }
+  void limit_step(double h) { max_step_ = h; }
+
+ private:
+  std::vector<InputPort> inputs_;
+  std::vector<OutputPort> outputs_;
+  std::vector<double> x0_, xd0_;
+  std::vector<ZeroCrossing> zero_crossings_;
+  std::vector<SampleTime> sample_times_;
+  bool step_hook_ = false;
+  double max_step_ = kInfinity;
+};
+
+}  // namespace blocksim

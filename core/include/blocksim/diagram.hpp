@@ -1,0 +1,82 @@
+// Diagram: blocks by unique name plus connections "block.port" -> "block.port" (fan-out allowed).
+// Errors of names and widths surface at add()/connect(); unconnected inputs and algebraic loops
+// at compile (see model.hpp).
+//
+// A diagram becomes a block through add_subsystem(): its Inport blocks become the subsystem's
+// inputs and its Outport blocks its outputs, in the order they were added. Subsystems are
+// flattened when the model is compiled, so they cost nothing at run time.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "blocksim/block.hpp"
+#include "blocksim/params.hpp"
+#include "blocksim/registry.hpp"
+
+namespace blocksim {
+
+class Diagram;
+
+struct PortRef {
+  std::string block;
+  int port = 0;
+};
+
+struct Connection {
+  PortRef from;  // an output
+  PortRef to;    // an input
+};
+
+struct BlockEntry {
+  std::string name;
+  std::string type;
+  Json params;  // canonical parameters (empty for blocks added as objects)
+  std::shared_ptr<const Block> block;
+  std::shared_ptr<const Diagram> subsystem;  // set when the block is a subsystem
+};
+
+class Diagram {
+ public:
+  // Creates a block of a registered type: d.add("Gain", "k", {{"k", 2.0}}).
+  const Block& add(const std::string& type, const std::string& name, const Json& params = {},
+                   const Registry& registry = default_registry());
+  // Adds a block object built in C++ (a custom block not in the registry).
+  const Block& add_block(const std::string& name, std::shared_ptr<const Block> block,
+                         const std::string& type = "Custom");
+  // Adds `inner` (copied) as a block whose ports are its Inport and Outport blocks.
+  const Block& add_subsystem(const std::string& name, const Diagram& inner);
+
+  // "block.port" (or "block" when it has exactly one port of that direction).
+  void connect(const std::string& from, const std::string& to);
+  void connect(const PortRef& from, const PortRef& to);
+
+  bool has_block(const std::string& name) const { return index_.count(name) != 0; }
+  const BlockEntry& entry(const std::string& name) const;  // throws DiagramError
+  const std::vector<BlockEntry>& entries() const { return entries_; }
+  const std::vector<Connection>& connections() const { return connections_; }
+  // The connection into an input, or nullptr.
+  const Connection* driver_of(const PortRef& input) const;
+
+  PortRef output_ref(const std::string& text) const;  // parses and checks "block.port"
+  PortRef input_ref(const std::string& text) const;
+  std::string port_name(const PortRef& ref, bool output) const;  // "block.port"
+
+  // Names of Inport / Outport blocks in order: the ports of this diagram used as a subsystem.
+  std::vector<std::string> inports() const;
+  std::vector<std::string> outports() const;
+
+ private:
+  const Block& insert(BlockEntry entry);
+  PortRef parse(const std::string& text, bool output) const;
+  std::vector<BlockEntry> entries_;
+  std::map<std::string, std::size_t> index_;
+  std::vector<Connection> connections_;
+};
+
+// True for names usable as block names: [A-Za-z_][A-Za-z0-9_]*.
+bool is_valid_block_name(const std::string& name);
+
+}  // namespace blocksim

@@ -1,0 +1,70 @@
+// Model: a diagram compiled to flat form. Subsystems are flattened (paths "sub/block"), every
+// continuous state sits in one vector, every output port in one signal buffer, each input is an
+// offset into its driver's slot, and outputs are evaluated in a port-level topological order over
+// direct-feedthrough edges. Immutable once built; any number of simulations may share one.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "blocksim/block.hpp"
+#include "blocksim/context.hpp"
+
+namespace blocksim {
+
+class Diagram;
+
+struct FlatBlock {
+  std::string path;  // "pid" or "loop/pid" inside subsystems
+  std::string type;
+  std::shared_ptr<const Block> block;
+  BlockSlots slots;
+  int zc_offset = 0;  // first zero crossing in the model's zero-crossing vector
+};
+
+struct SignalInfo {
+  std::string name;  // "block.port"
+  int block = 0;
+  int port = 0;
+  int offset = 0;
+  int width = 1;
+};
+
+struct OutputEval {
+  int block;
+  int port;
+};
+
+class Model {
+ public:
+  // Throws DiagramError for unconnected inputs and algebraic loops.
+  explicit Model(const Diagram& diagram);
+
+  const std::vector<FlatBlock>& blocks() const { return blocks_; }
+  const std::vector<OutputEval>& schedule() const { return schedule_; }
+  const std::vector<SignalInfo>& signals() const { return signals_; }
+  const SignalInfo* find_signal(const std::string& name) const;  // nullptr when unknown
+  int find_block(const std::string& path) const;                 // -1 when unknown
+
+  int num_states() const { return num_states_; }
+  int num_discrete_states() const { return num_discrete_; }
+  int num_zero_crossings() const { return num_zc_; }
+  int signal_size() const { return signal_size_; }
+  std::vector<double> initial_states() const;
+  std::vector<double> initial_discrete_states() const;
+
+  // Blocks (indices) that have states / zero crossings / a step hook: the loops of the RHS.
+  const std::vector<int>& state_blocks() const { return state_blocks_; }
+  const std::vector<int>& zc_blocks() const { return zc_blocks_; }
+  const std::vector<int>& hook_blocks() const { return hook_blocks_; }
+
+ private:
+  std::vector<FlatBlock> blocks_;
+  std::vector<OutputEval> schedule_;
+  std::vector<SignalInfo> signals_;
+  std::vector<int> state_blocks_, zc_blocks_, hook_blocks_;
+  int num_states_ = 0, num_discrete_ = 0, num_zc_ = 0, signal_size_ = 0;
+};
+
+}  // namespace blocksim

@@ -1,0 +1,167 @@
+// Parameter tables: one table per block type drives JSON loading, Python keyword arguments,
+// `blocksim describe`, the generated docs and the JSON Schema, so they cannot drift apart.
+//
+//   struct Params { double k = 1.0; int width = 1; };
+//   static const ParamTable<Params>& param_table() {
+//     static const auto t = ParamTable<Params>()
+//         .number("k", &Params::k, "", "gain")
+//         .integer("width", &Params::width, "", "signal width", check::positive());
+//     return t;
+//   }
+//
+// Values travel as nlohmann::json. Unknown keys are errors with a "did you mean" hint.
+#pragma once
+
+#include <Eigen/Dense>
+#include <functional>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "blocksim/errors.hpp"
+
+namespace blocksim {
+
+using Json = nlohmann::json;
+
+enum class ParamKind { Number, Integer, Boolean, String, Vector, Matrix };
+const char* to_string(ParamKind kind);
+
+// A range or choice a value must satisfy; checked when a value is assigned.
+struct ParamCheck {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false, hi_open = false;
+  bool allow_infinite = false;       // numbers: accept "inf"/"-inf"
+  std::vector<std::string> choices;  // strings: allowed values (empty = any)
+  std::string describe() const;      // "> 0", "in [0, 1]", "one of a, b"
+};
+
+namespace check {
+ParamCheck positive();
+ParamCheck nonnegative();
+ParamCheck at_least(double lo);
+ParamCheck range(double lo, double hi);
+ParamCheck extended();  // any number including +-inf (e.g. saturation limits)
+ParamCheck one_of(std::vector<std::string> choices);
+}  // namespace check
+
+// Type-erased description of one parameter; `assign` and `read` act on a Params struct.
+struct ParamSpec {
+  std::string name;
+  ParamKind kind;
+  std::string unit;
+  std::string doc;
+  ParamCheck check;
+  bool required = false;
+  std::function<void(void*, const Json&)> assign;  // throws ParamError
+  std::function<Json(const void*)> read;
+};
+
+// Conversions shared by every table; throw ParamError(name, ...) on a wrong kind or range.
+namespace param_value {
+double to_number(const std::string& name, const Json& v, const ParamCheck& c);
+int to_integer(const std::string& name, const Json& v, const ParamCheck& c);
+bool to_boolean(const std::string& name, const Json& v);
+std::string to_string(const std::string& name, const Json& v, const ParamCheck& c);
+std::vector<double> to_vector(const std::string& name, const Json& v, const ParamCheck& c);
+Eigen::MatrixXd to_matrix(const std::string& name, const Json& v, const ParamCheck& c);
+Json from_number(double x);  // +-inf become "inf"/"-inf"
+Json from_matrix(const Eigen::MatrixXd& m);
+}  // namespace param_value
+
+// Applies `values` (a JSON object) to `target` through `specs`: unknown keys, missing required
+// keys and bad values throw ParamError.
+void apply_params(const std::vector<ParamSpec>& specs, const Json& values, void* target);
+
+template <class P>
+class ParamTable {
+ public:
+  ParamTable& number(const char* name, double P::*m, const char* unit, const char* doc,
+                     ParamCheck c = {}) {
+    return add(name, ParamKind::Number, unit, doc, c,
+               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+                 static_cast<P*>(p)->*m = param_value::to_number(n, v, ck);
+               },
+               [m](const void* p) { return param_value::from_number(static_cast<const P*>(p)->*m); });
+  }
+  ParamTable& integer(const char* name, int P::*m, const char* unit, const char* doc,
+                      ParamCheck c = {}) {
+    return add(name, ParamKind::Integer, unit, doc, c,
+               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+                 static_cast<P*>(p)->*m = param_value::to_integer(n, v, ck);
+               },
+               [m](const void* p) { return Json(static_cast<const P*>(p)->*m); });
+  }
+  ParamTable& boolean(const char* name, bool P::*m, const char* doc) {
+    return add(name, ParamKind::Boolean, "", doc, {},
+               [m](void* p, const Json& v, const std::string& n, const ParamCheck&) {
+                 static_cast<P*>(p)->*m = param_value::to_boolean(n, v);
+               },
+               [m](const void* p) { return Json(static_cast<const P*>(p)->*m); });
+  }
+  ParamTable& string(const char* name, std::string P::*m, const char* doc, ParamCheck c = {}) {
+    return add(name, ParamKind::String, "", doc, c,
+               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+                 static_cast<P*>(p)->*m = param_value::to_string(n, v, ck);
+               },
+               [m](const void* p) { return Json(static_cast<const P*>(p)->*m); });
+  }
+  ParamTable& vector(const char* name, std::vector<double> P::*m, const char* unit,
+                     const char* doc, ParamCheck c = {}) {
+    return add(name, ParamKind::Vector, unit, doc, c,
+               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+                 static_cast<P*>(p)->*m = param_value::to_vector(n, v, ck);
+               },
+               [m](const void* p) {
+                 Json out = Json::array();
+                 for (double x : static_cast<const P*>(p)->*m) out.push_back(param_value::from_number(x));
+                 return out;
+               });
+  }
+  ParamTable& matrix(const char* name, Eigen::MatrixXd P::*m, const char* unit, const char* doc,
+                     ParamCheck c = {}) {
+    return add(name, ParamKind::Matrix, unit, doc, c,
+               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+                 static_cast<P*>(p)->*m = param_value::to_matrix(n, v, ck);
+               },
+               [m](const void* p) { return param_value::from_matrix(static_cast<const P*>(p)->*m); });
+  }
+  // Marks the parameter added last as required (no usable default).
+  ParamTable& required() {
+    specs_.back().required = true;
+    return *this;
+  }
+
+  P parse(const Json& values) const {
+    P p{};
+    apply_params(specs_, values, &p);
+    return p;
+  }
+  Json to_json(const P& p) const {
+    Json out = Json::object();
+    for (const auto& s : specs_) out[s.name] = s.read(&p);
+    return out;
+  }
+  const std::vector<ParamSpec>& specs() const { return specs_; }
+
+ private:
+  template <class Set, class Read>
+  ParamTable& add(const char* name, ParamKind kind, const char* unit, const char* doc,
+                  ParamCheck c, Set set, Read read) {
+    ParamSpec s;
+    s.name = name;
+    s.kind = kind;
+    s.unit = unit;
+    s.doc = doc;
+    s.check = c;
+    s.assign = [set, n = s.name, c](void* p, const Json& v) { set(p, v, n, c); };
+    s.read = read;
+    specs_.push_back(std::move(s));
+    return *this;
+  }
+  std::vector<ParamSpec> specs_;
+};
+
+}  // namespace blocksim

@@ -1,0 +1,59 @@
+// The registry of block types: explicit, one line per type (`registry.add<Gain>()`), no static
+// initialisers. A block type B provides:
+//   static constexpr const char* kType = "Gain";     // its name in JSON, Python and docs
+//   static constexpr const char* kDoc = "y = k u";   // one line for `describe`
+//   struct Params {...};  static const ParamTable<Params>& param_table();
+//   explicit B(const Params&);
+#pragma once
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "blocksim/block.hpp"
+#include "blocksim/params.hpp"
+
+namespace blocksim {
+
+struct BlockType {
+  std::string name;
+  std::string doc;
+  std::vector<ParamSpec> params;
+  Json defaults;  // every parameter at its default value
+  // Builds a block from a JSON object of parameters; throws ParamError.
+  std::function<std::shared_ptr<Block>(const Json&)> create;
+  // Parameters as the canonical JSON object (defaults filled in) for saving.
+  std::function<Json(const Json&)> normalize;
+};
+
+class Registry {
+ public:
+  template <class B>
+  void add() {
+    BlockType t;
+    t.name = B::kType;
+    t.doc = B::kDoc;
+    t.params = B::param_table().specs();
+    t.defaults = B::param_table().to_json(typename B::Params{});
+    t.create = [](const Json& j) { return std::make_shared<B>(B::param_table().parse(j)); };
+    t.normalize = [](const Json& j) { return B::param_table().to_json(B::param_table().parse(j)); };
+    add(std::move(t));
+  }
+  // Throws DiagramError when the name is taken.
+  void add(BlockType type);
+
+  bool contains(const std::string& name) const { return types_.count(name) != 0; }
+  // Throws DiagramError with a "did you mean" hint for an unknown name.
+  const BlockType& get(const std::string& name) const;
+  std::vector<std::string> names() const;
+
+ private:
+  std::map<std::string, BlockType> types_;
+};
+
+// The process-wide registry with every built-in block registered.
+Registry& default_registry();
+
+}  // namespace blocksim

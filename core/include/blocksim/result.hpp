@@ -1,0 +1,58 @@
+// Result of a run: the time vector, the logged signals by "block.port" name, events, statistics.
+// Each signal is one contiguous row-major array (times x width), so Python views it without copy.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+namespace blocksim {
+
+struct SolverStats {
+  long steps = 0;
+  long rhs_evals = 0;  // including those of the finite-difference Jacobian
+  long jac_evals = 0;
+  long root_evals = 0;
+  long error_test_failures = 0;
+  long nonlinear_iterations = 0;
+  long nonlinear_failures = 0;
+  long zero_crossings = 0;
+  long time_events = 0;
+  long sample_hits = 0;
+  long reinits = 0;
+};
+
+struct EventRecord {
+  double t;
+  std::string block;
+  std::string what;  // "zero crossing \"upper\" (rising)", "time event", "sample hit 0"
+};
+
+struct Series {
+  std::string name;  // "block.port"
+  int width = 1;
+  std::vector<double> data;  // row-major: data[i * width + k] is element k at time t[i]
+};
+
+class Result {
+ public:
+  std::vector<double> t;
+  std::vector<Series> series;
+  std::vector<EventRecord> events;
+  SolverStats stats;
+  bool ok = true;
+  std::string error;  // the message when !ok; the data is what was logged before the failure
+
+  bool has(const std::string& name) const;
+  const Series& get(const std::string& name) const;  // throws DiagramError with a hint
+  // Element k of a signal over time.
+  std::vector<double> column(const std::string& name, int k = 0) const;
+  // Linear interpolation of element k at time tq (clamped to the logged range).
+  double at(const std::string& name, double tq, int k = 0) const;
+
+  // CSV: header "t,block.port[,block.port[1],...]", one row per time, full precision.
+  void write_csv(std::ostream& os) const;
+  void write_csv(const std::string& path) const;  // throws Error when the file can't be written
+};
+
+}  // namespace blocksim

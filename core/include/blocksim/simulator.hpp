@@ -1,0 +1,47 @@
+// Simulator: the event loop over CVODE.
+//
+// Time events (steps, pulses, sample hits) become solver stop times, so they are hit exactly;
+// zero crossings go to CVODE's root finder, then their handlers run and the solver is
+// re-initialised. Output is logged at requested times from CVODE's dense output (and optionally
+// at every internal step). A failing run throws SolverError carrying the partial result.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "blocksim/model.hpp"
+#include "blocksim/result.hpp"
+
+namespace blocksim {
+
+class Diagram;
+
+enum class Method { Bdf, Adams };
+
+struct SimOptions {
+  double t_start = 0.0;
+  double t_end = 10.0;
+  Method method = Method::Bdf;  // BDF + Newton + dense LU (stiff), or Adams-Moulton
+  double rtol = 1e-6;
+  double atol = 1e-8;
+  double max_step = 0.0;      // 0: unlimited (blocks may still limit it)
+  double initial_step = 0.0;  // 0: chosen by CVODE
+  long max_steps = 5000000;   // internal steps in the whole run
+  // Logging: output_times if given, else every output_step, else at every internal step.
+  double output_step = 0.0;
+  std::vector<double> output_times;
+  bool log_steps = false;   // also log at every internal step
+  bool log_events = false;  // also log just before and after every event
+  std::vector<std::string> log;  // "block.port" or "block" (all its outputs); empty: everything
+  // Chattering guard: this many events in a row, each less than min_event_gap (relative to
+  // max(1,|t|)) after the previous, stop the run.
+  int max_consecutive_events = 1000;
+  double min_event_gap = 1e-10;
+};
+
+// Runs `model`. Throws ParamError for bad options, SolverError (with the partial result) when
+// the run fails.
+Result simulate(const Model& model, const SimOptions& options);
+Result simulate(const Diagram& diagram, const SimOptions& options);
+
+}  // namespace blocksim

@@ -1,0 +1,231 @@
+#include "cvode_integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_version.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "blocksim/errors.hpp"
+
+namespace blocksim {
+
+struct CvodeCallbacks {
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      return self->system_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+    } catch (...) {
+      self->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+  static int roots(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      return self->system_.roots(t, N_VGetArrayPointer(y), g);
+    } catch (...) {
+      self->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+#if SUNDIALS_VERSION_MAJOR < 7
+  static void error_handler(int, const char*, const char*, char* msg, void* user) {
+    static_cast<CvodeIntegrator*>(user)->last_message_ = msg ? msg : "";
+  }
+#endif
+};
+
+namespace {
+
+// SUNDIALS 6 vs 7: the context constructor and the error-message hook.
+SUNContext make_context() {
+  SUNContext ctx = nullptr;
+#if SUNDIALS_VERSION_MAJOR >= 7
+  const int flag = SUNContext_Create(SUN_COMM_NULL, &ctx);
+#else
+  const int flag = SUNContext_Create(nullptr, &ctx);
+#endif
+  if (flag != 0 || !ctx) throw SolverError("SUNContext_Create failed", "", 0.0);
+  return ctx;
+}
+
+void install_error_handler(void* mem, CvodeIntegrator* self) {
+#if SUNDIALS_VERSION_MAJOR < 7
+  CVodeSetErrHandlerFn(mem, &CvodeCallbacks::error_handler, self);
+#else
+  (void)mem;
+  (void)self;
+#endif
+}
+
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name ? name : "CV_UNKNOWN";
+  std::free(name);
+  return s;
+}
+
+std::string hint_for(int flag) {
+  switch (flag) {
+    case CV_TOO_MUCH_ACC:
+      return "the requested accuracy is below machine precision; loosen rtol/atol";
+    case CV_ERR_FAILURE:
+      return "the error test failed repeatedly at the minimum step: the model may have an "
+             "unhandled discontinuity or a singularity; check the model or tighten max_step";
+    case CV_CONV_FAILURE:
+      return "Newton iteration failed to converge: the system may be stiff (use method BDF) or "
+             "ill-conditioned";
+    case CV_LSETUP_FAIL:
+    case CV_LSOLVE_FAIL:
+      return "the Jacobian is singular: check for states that do not influence the model";
+    case CV_TOO_CLOSE:
+      return "t_end is too close to t_start";
+    default:
+      return "";
+  }
+}
+
+}  // namespace
+
+#define BS_Y static_cast<N_Vector>(y_)
+#define BS_CTX static_cast<SUNContext>(sunctx_)
+
+CvodeIntegrator::CvodeIntegrator(OdeSystem& system, int n, double t0, const double* x0,
+                                 const IntegratorSettings& s)
+    : system_(system), n_(n), t_(t0) {
+  sunctx_ = make_context();
+  y_ = N_VNew_Serial(n, BS_CTX);
+  if (!y_) throw SolverError("N_VNew_Serial failed", "", t0);
+  std::copy(x0, x0 + n, N_VGetArrayPointer(BS_Y));
+  mem_ = CVodeCreate(s.bdf ? CV_BDF : CV_ADAMS, BS_CTX);
+  if (!mem_) throw SolverError("CVodeCreate failed", "", t0);
+  install_error_handler(mem_, this);
+  check(CVodeInit(mem_, &CvodeCallbacks::rhs, t0, BS_Y), "CVodeInit");
+  check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+  check(CVodeSStolerances(mem_, s.rtol, s.atol), "CVodeSStolerances");
+  a_ = SUNDenseMatrix(n, n, BS_CTX);
+  ls_ = SUNLinSol_Dense(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
+  if (!a_ || !ls_) throw SolverError("creating the dense linear solver failed", "", t0);
+  check(CVodeSetLinearSolver(mem_, static_cast<SUNLinearSolver>(ls_), static_cast<SUNMatrix>(a_)),
+        "CVodeSetLinearSolver");
+  if (s.max_step > 0) check(CVodeSetMaxStep(mem_, s.max_step), "CVodeSetMaxStep");
+  if (s.initial_step > 0) check(CVodeSetInitStep(mem_, s.initial_step), "CVodeSetInitStep");
+  check(CVodeSetMaxNumSteps(mem_, -1), "CVodeSetMaxNumSteps");  // we count steps ourselves
+  if (!s.root_directions.empty()) {
+    const int nr = static_cast<int>(s.root_directions.size());
+    check(CVodeRootInit(mem_, nr, &CvodeCallbacks::roots), "CVodeRootInit");
+    std::vector<int> dirs = s.root_directions;
+    check(CVodeSetRootDirection(mem_, dirs.data()), "CVodeSetRootDirection");
+    check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
+  }
+}
+
+CvodeIntegrator::~CvodeIntegrator() {
+  if (mem_) CVodeFree(&mem_);
+  if (ls_) SUNLinSolFree(static_cast<SUNLinearSolver>(ls_));
+  if (a_) SUNMatDestroy(static_cast<SUNMatrix>(a_));
+  if (y_) N_VDestroy(BS_Y);
+  if (sunctx_) {
+    SUNContext ctx = BS_CTX;
+    SUNContext_Free(&ctx);
+  }
+}
+
+const double* CvodeIntegrator::state() const { return N_VGetArrayPointer(BS_Y); }
+
+CvodeIntegrator::Outcome CvodeIntegrator::step(double t_stop) {
+  check(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");
+  sunrealtype tret = t_;
+  const int flag = CVode(mem_, t_stop, BS_Y, &tret, CV_ONE_STEP);
+  if (flag < 0) fail(flag, "CVode");
+  t_ = tret;
+  if (flag == CV_ROOT_RETURN) return Outcome::Root;
+  if (flag == CV_TSTOP_RETURN) {
+    t_ = t_stop;  // exact, so that events scheduled at t_stop compare equal
+    return Outcome::StopTime;
+  }
+  return Outcome::Step;
+}
+
+void CvodeIntegrator::interpolate(double t, double* out) const {
+  N_Vector v = N_VMake_Serial(n_, out, BS_CTX);
+  const int flag = CVodeGetDky(mem_, t, 0, v);
+  N_VDestroy(v);
+  check(flag, "CVodeGetDky");
+}
+
+void CvodeIntegrator::reinit(double t, const double* x) {
+  const SolverStats now = current_counters();
+  carried_.steps += now.steps;
+  carried_.rhs_evals += now.rhs_evals;
+  carried_.jac_evals += now.jac_evals;
+  carried_.root_evals += now.root_evals;
+  carried_.error_test_failures += now.error_test_failures;
+  carried_.nonlinear_iterations += now.nonlinear_iterations;
+  carried_.nonlinear_failures += now.nonlinear_failures;
+  ++carried_.reinits;
+  std::copy(x, x + n_, N_VGetArrayPointer(BS_Y));
+  check(CVodeReInit(mem_, t, BS_Y), "CVodeReInit");
+  t_ = t;
+}
+
+void CvodeIntegrator::root_info(std::vector<int>& out) const {
+  check(CVodeGetRootInfo(mem_, out.data()), "CVodeGetRootInfo");
+}
+
+SolverStats CvodeIntegrator::current_counters() const {
+  long nst = 0, nfe = 0, nfels = 0, nje = 0, nge = 0, netf = 0, nni = 0, nncf = 0;
+  CVodeGetNumSteps(mem_, &nst);
+  CVodeGetNumRhsEvals(mem_, &nfe);
+  CVodeGetNumLinRhsEvals(mem_, &nfels);
+  CVodeGetNumJacEvals(mem_, &nje);
+  CVodeGetNumGEvals(mem_, &nge);
+  CVodeGetNumErrTestFails(mem_, &netf);
+  CVodeGetNumNonlinSolvIters(mem_, &nni);
+  CVodeGetNumNonlinSolvConvFails(mem_, &nncf);
+  SolverStats s;
+  s.steps = nst;
+  s.rhs_evals = nfe + nfels;
+  s.jac_evals = nje;
+  s.root_evals = nge;
+  s.error_test_failures = netf;
+  s.nonlinear_iterations = nni;
+  s.nonlinear_failures = nncf;
+  return s;
+}
+
+SolverStats CvodeIntegrator::stats() const {
+  SolverStats s = current_counters();
+  s.steps += carried_.steps;
+  s.rhs_evals += carried_.rhs_evals;
+  s.jac_evals += carried_.jac_evals;
+  s.root_evals += carried_.root_evals;
+  s.error_test_failures += carried_.error_test_failures;
+  s.nonlinear_iterations += carried_.nonlinear_iterations;
+  s.nonlinear_failures += carried_.nonlinear_failures;
+  s.reinits = carried_.reinits;
+  return s;
+}
+
+void CvodeIntegrator::check(int flag, const char* call) const {
+  if (flag < 0) fail(flag, call);
+}
+
+void CvodeIntegrator::fail(int flag, const char* call) const {
+  if (pending_) {
+    std::exception_ptr e = pending_;
+    pending_ = nullptr;
+    std::rethrow_exception(e);
+  }
+  std::ostringstream what;
+  what << call << " failed with " << flag_name(flag) << " at t = " << t_;
+  if (!last_message_.empty()) what << " (CVODE: " << last_message_ << ")";
+  throw SolverError(what.str(), hint_for(flag), t_);
+}
+
+}  // namespace blocksim

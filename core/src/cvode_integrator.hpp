@@ -1,0 +1,73 @@
+// The only place that includes SUNDIALS. Wraps one CVODE instance: BDF or Adams, Newton with a
+// dense direct linear solver, root finding, stop times and dense output. Exceptions never cross
+// CVODE's C frames: callbacks store them and return -1; step() rethrows.
+#pragma once
+
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "blocksim/result.hpp"
+
+namespace blocksim {
+
+// The ODE as CVODE sees it. Return 0 on success, > 0 for a recoverable failure (CVODE retries
+// with a smaller step), < 0 to stop.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual int rhs(double t, const double* x, double* dx) = 0;
+  virtual int roots(double t, const double* x, double* g) = 0;
+};
+
+struct IntegratorSettings {
+  bool bdf = true;
+  double rtol = 1e-6;
+  double atol = 1e-8;
+  double max_step = 0.0;
+  double initial_step = 0.0;
+  std::vector<int> root_directions;  // one per root function: +1, -1 or 0
+};
+
+class CvodeIntegrator {
+ public:
+  enum class Outcome { Step, StopTime, Root };
+
+  CvodeIntegrator(OdeSystem& system, int n, double t0, const double* x0,
+                  const IntegratorSettings& settings);
+  ~CvodeIntegrator();
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+
+  // One internal step, never past t_stop. Throws SolverError or the callback's exception.
+  Outcome step(double t_stop);
+  double time() const { return t_; }
+  const double* state() const;  // at time()
+  // x(t) from the dense output of the last step; t must lie within it.
+  void interpolate(double t, double* out) const;
+  void reinit(double t, const double* x);
+  void root_info(std::vector<int>& out) const;
+  // Counters since construction (summed over re-initialisations).
+  SolverStats stats() const;
+
+ private:
+  void check(int flag, const char* call) const;
+  [[noreturn]] void fail(int flag, const char* call) const;
+  SolverStats current_counters() const;
+
+  OdeSystem& system_;
+  int n_;
+  double t_;
+  void* sunctx_ = nullptr;  // SUNContext
+  void* mem_ = nullptr;
+  void* y_ = nullptr;   // N_Vector
+  void* a_ = nullptr;   // SUNMatrix
+  void* ls_ = nullptr;  // SUNLinearSolver
+  SolverStats carried_;  // counters of previous re-initialisations
+  mutable std::exception_ptr pending_;
+  std::string last_message_;
+
+  friend struct CvodeCallbacks;
+};
+
+}  // namespace blocksim

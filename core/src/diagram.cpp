@@ -1,0 +1,174 @@
+#include "blocksim/diagram.hpp"
+
+#include <cctype>
+
+#include "blocksim/blocks/subsystem.hpp"
+#include "suggest.hpp"
+
+namespace blocksim {
+namespace {
+
+std::vector<std::string> port_names(const Block& b, bool output) {
+  std::vector<std::string> out;
+  if (output)
+    for (const auto& p : b.outputs()) out.push_back(p.name);
+  else
+    for (const auto& p : b.inputs()) out.push_back(p.name);
+  return out;
+}
+
+std::string list(const std::vector<std::string>& names) {
+  if (names.empty()) return "none";
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + names[i];
+  return s;
+}
+
+}  // namespace
+
+bool is_valid_block_name(const std::string& name) {
+  if (name.empty() || name.size() > 200) return false;
+  if (!(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_')) return false;
+  return true;
+}
+
+const Block& Diagram::insert(BlockEntry e) {
+  if (!is_valid_block_name(e.name))
+    throw DiagramError("invalid block name \"" + e.name.substr(0, 60) + "\"",
+                       "use letters, digits and '_', starting with a letter or '_'");
+  if (has_block(e.name))
+    throw DiagramError("duplicate block name \"" + e.name + "\"", "block names must be unique");
+  index_[e.name] = entries_.size();
+  entries_.push_back(std::move(e));
+  return *entries_.back().block;
+}
+
+const Block& Diagram::add(const std::string& type, const std::string& name, const Json& params,
+                          const Registry& registry) {
+  BlockEntry e;
+  e.name = name;
+  e.type = type;
+  try {
+    const BlockType& t = registry.get(type);
+    e.params = t.normalize(params);
+    e.block = t.create(params);
+  } catch (Error& err) {
+    err.add_context(describe_block(name, type));
+    throw;
+  }
+  return insert(std::move(e));
+}
+
+const Block& Diagram::add_block(const std::string& name, std::shared_ptr<const Block> block,
+                                const std::string& type) {
+  if (!block) throw DiagramError(describe_block(name, type) + ": null block");
+  BlockEntry e;
+  e.name = name;
+  e.type = type;
+  e.block = std::move(block);
+  return insert(std::move(e));
+}
+
+const Block& Diagram::add_subsystem(const std::string& name, const Diagram& inner) {
+  auto copy = std::make_shared<const Diagram>(inner);
+  BlockEntry e;
+  e.name = name;
+  e.type = "Subsystem";
+  e.subsystem = copy;
+  e.block = std::make_shared<Subsystem>(*copy);
+  return insert(std::move(e));
+}
+
+const BlockEntry& Diagram::entry(const std::string& name) const {
+  auto it = index_.find(name);
+  if (it == index_.end()) {
+    std::vector<std::string> names;
+    for (const auto& e : entries_) names.push_back(e.name);
+    throw DiagramError("unknown block \"" + name.substr(0, 60) + "\"", suggestion_hint(name, names));
+  }
+  return entries_[it->second];
+}
+
+PortRef Diagram::parse(const std::string& text, bool output) const {
+  const char* dir = output ? "output" : "input";
+  const auto dot = text.rfind('.');
+  const std::string block = dot == std::string::npos ? text : text.substr(0, dot);
+  const BlockEntry& e = entry(block);
+  const auto names = port_names(*e.block, output);
+  if (dot == std::string::npos) {
+    if (names.size() != 1)
+      throw DiagramError(describe_block(block, e.type) + ": has " + std::to_string(names.size()) +
+                             " " + dir + " ports, name one",
+                         "write \"" + block + ".port\"; " + dir + "s: " + list(names));
+    return {block, 0};
+  }
+  const std::string port = text.substr(dot + 1);
+  const int idx = output ? e.block->output_index(port) : e.block->input_index(port);
+  if (idx < 0) {
+    std::string hint = suggestion_hint(port, names);
+    if (hint.empty()) hint = std::string("it has no ") + dir + " ports";
+    throw DiagramError(describe_block(block, e.type) + ": no " + dir + " port \"" +
+                           port.substr(0, 60) + "\"",
+                       hint);
+  }
+  return {block, idx};
+}
+
+PortRef Diagram::output_ref(const std::string& text) const { return parse(text, true); }
+PortRef Diagram::input_ref(const std::string& text) const { return parse(text, false); }
+
+std::string Diagram::port_name(const PortRef& ref, bool output) const {
+  const Block& b = *entry(ref.block).block;
+  return ref.block + "." + (output ? b.outputs()[ref.port].name : b.inputs()[ref.port].name);
+}
+
+void Diagram::connect(const std::string& from, const std::string& to) {
+  connect(output_ref(from), input_ref(to));
+}
+
+void Diagram::connect(const PortRef& from, const PortRef& to) {
+  const BlockEntry& src = entry(from.block);
+  const BlockEntry& dst = entry(to.block);
+  if (from.port < 0 || from.port >= static_cast<int>(src.block->outputs().size()))
+    throw DiagramError(describe_block(from.block, src.type) + ": no output port " +
+                       std::to_string(from.port));
+  if (to.port < 0 || to.port >= static_cast<int>(dst.block->inputs().size()))
+    throw DiagramError(describe_block(to.block, dst.type) + ": no input port " +
+                       std::to_string(to.port));
+  const std::string from_name = port_name(from, true), to_name = port_name(to, false);
+  if (const Connection* c = driver_of(to))
+    throw DiagramError("input " + to_name + " is driven twice: by " + port_name(c->from, true) +
+                           " and by " + from_name,
+                       "an input takes one signal; add a Sum to combine them");
+  const int wf = src.block->outputs()[from.port].width;
+  const int wt = dst.block->inputs()[to.port].width;
+  if (wf != wt)
+    throw DiagramError("width mismatch connecting " + from_name + " (width " + std::to_string(wf) +
+                           ") to " + to_name + " (width " + std::to_string(wt) + ")",
+                       "use Mux/Demux or set the blocks' widths to agree");
+  connections_.push_back({from, to});
+}
+
+const Connection* Diagram::driver_of(const PortRef& input) const {
+  for (const auto& c : connections_)
+    if (c.to.block == input.block && c.to.port == input.port) return &c;
+  return nullptr;
+}
+
+std::vector<std::string> Diagram::inports() const {
+  std::vector<std::string> out;
+  for (const auto& e : entries_)
+    if (e.type == "Inport") out.push_back(e.name);
+  return out;
+}
+
+std::vector<std::string> Diagram::outports() const {
+  std::vector<std::string> out;
+  for (const auto& e : entries_)
+    if (e.type == "Outport") out.push_back(e.name);
+  return out;
+}
+
+}  // namespace blocksim

@@ -1,0 +1,74 @@
+#include "blocksim/result.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <iomanip>
+#include <ostream>
+
+#include "blocksim/errors.hpp"
+#include "suggest.hpp"
+
+namespace blocksim {
+
+bool Result::has(const std::string& name) const {
+  for (const auto& s : series)
+    if (s.name == name) return true;
+  return false;
+}
+
+const Series& Result::get(const std::string& name) const {
+  for (const auto& s : series)
+    if (s.name == name) return s;
+  std::vector<std::string> names;
+  for (const auto& s : series) names.push_back(s.name);
+  throw DiagramError("signal \"" + name + "\" was not logged", suggestion_hint(name, names));
+}
+
+std::vector<double> Result::column(const std::string& name, int k) const {
+  const Series& s = get(name);
+  if (k < 0 || k >= s.width)
+    throw DiagramError("signal \"" + name + "\" has width " + std::to_string(s.width) +
+                       ", no element " + std::to_string(k));
+  std::vector<double> out(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) out[i] = s.data[i * s.width + k];
+  return out;
+}
+
+double Result::at(const std::string& name, double tq, int k) const {
+  const auto col = column(name, k);
+  if (col.empty()) throw Error("signal \"" + name + "\" has no samples");
+  if (tq <= t.front()) return col.front();
+  if (tq >= t.back()) return col.back();
+  const auto it = std::upper_bound(t.begin(), t.end(), tq);
+  const std::size_t i = static_cast<std::size_t>(it - t.begin());
+  const double t0 = t[i - 1], t1 = t[i];
+  if (t1 == t0) return col[i];
+  return col[i - 1] + (col[i] - col[i - 1]) * (tq - t0) / (t1 - t0);
+}
+
+void Result::write_csv(std::ostream& os) const {
+  os << "t";
+  for (const auto& s : series) {
+    if (s.width == 1) {
+      os << ',' << s.name;
+    } else {
+      for (int k = 0; k < s.width; ++k) os << ',' << s.name << '[' << k << ']';
+    }
+  }
+  os << '\n' << std::setprecision(17);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    os << t[i];
+    for (const auto& s : series)
+      for (int k = 0; k < s.width; ++k) os << ',' << s.data[i * s.width + k];
+    os << '\n';
+  }
+}
+
+void Result::write_csv(const std::string& path) const {
+  std::ofstream f(path);
+  if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");
+  write_csv(f);
+  if (!f) throw Error(path + ": write failed");
+}
+
+}  // namespace blocksim

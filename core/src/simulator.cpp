@@ -1,0 +1,479 @@
+#include "blocksim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "blocksim/diagram.hpp"
+#include "blocksim/errors.hpp"
+#include "cvode_integrator.hpp"
+#include "suggest.hpp"
+
+namespace blocksim {
+namespace {
+
+std::string fmt_time(double t) {
+  std::ostringstream os;
+  os.precision(10);
+  os << t;
+  return os.str();
+}
+
+// CVODE's counters plus the engine's event counters.
+SolverStats merge_stats(const SolverStats& events, const SolverStats& solver) {
+  SolverStats s = solver;
+  s.zero_crossings = events.zero_crossings;
+  s.time_events = events.time_events;
+  s.sample_hits = events.sample_hits;
+  return s;
+}
+
+void check_options(const SimOptions& o) {
+  auto need = [](bool ok, const char* name, const std::string& what) {
+    if (!ok) throw ParamError(name, what);
+  };
+  need(std::isfinite(o.t_start), "t_start", "must be finite");
+  need(std::isfinite(o.t_end) && o.t_end > o.t_start, "t_end", "must be finite and > t_start");
+  need(o.rtol > 0 && o.rtol < 1, "rtol", "must be in (0, 1)");
+  need(o.atol > 0 && std::isfinite(o.atol), "atol", "must be > 0");
+  need(o.max_step >= 0, "max_step", "must be >= 0 (0: unlimited)");
+  need(o.initial_step >= 0, "initial_step", "must be >= 0 (0: automatic)");
+  need(o.max_steps > 0, "max_steps", "must be > 0");
+  need(o.output_step >= 0 && std::isfinite(o.output_step), "output_step", "must be >= 0");
+  need(o.max_consecutive_events > 0, "max_consecutive_events", "must be > 0");
+  for (double t : o.output_times) need(std::isfinite(t), "output_times", "must be finite");
+}
+
+// One run of a model: owns every mutable buffer, implements the ODE for CVODE, drives events.
+class Run final : public OdeSystem {
+ public:
+  Run(const Model& m, const SimOptions& o) : model_(m), opt_(o) {
+    const int nx = std::max(1, m.num_states());  // CVODE needs N >= 1: a dummy state, dx = 0
+    x_.assign(nx, 0.0);
+    const auto x0 = m.initial_states();
+    std::copy(x0.begin(), x0.end(), x_.begin());
+    tmp_.assign(nx, 0.0);
+    xd_ = m.initial_discrete_states();
+    if (xd_.empty()) xd_.push_back(0.0);
+    signals_.assign(std::max(1, m.signal_size()), 0.0);
+    zc_.assign(std::max(1, m.num_zero_crossings()), 0.0);
+    for (const auto& fb : m.blocks()) {
+      owned_work_.push_back(fb.block->make_work());
+      work_.push_back(owned_work_.back().get());
+    }
+    frame_.xd = xd_.data();
+    frame_.signals = signals_.data();
+    frame_.work = work_.data();
+    for (const auto& fb : m.blocks()) contexts_.emplace_back(&frame_, &fb.slots);
+    for (std::size_t b = 0; b < m.blocks().size(); ++b) {
+      const Block& blk = *m.blocks()[b].block;
+      for (std::size_t s = 0; s < blk.sample_times().size(); ++s)
+        samples_.push_back({static_cast<int>(b), static_cast<int>(s), 0});
+      if (blk.num_discrete_states() > 0 || !blk.zero_crossings().empty() ||
+          !blk.sample_times().empty())
+        event_blocks_.push_back(static_cast<int>(b));
+      for (std::size_t z = 0; z < blk.zero_crossings().size(); ++z)
+        zc_owner_.push_back({static_cast<int>(b), static_cast<int>(z)});
+    }
+    select_log();
+    setup_output_grid();
+  }
+
+  Result run();
+
+  // --- OdeSystem ---
+  int rhs(double t, const double* x, double* dx) override {
+    set_frame(t, x);
+    if (!eval_outputs(false)) return 1;
+    if (model_.num_states() == 0) {
+      dx[0] = 0.0;
+      return 0;
+    }
+    for (int b : model_.state_blocks()) {
+      const FlatBlock& fb = model_.blocks()[b];
+      double* d = dx + fb.slots.x_offset;
+      fb.block->calc_derivatives(contexts_[b], d);
+      for (int i = 0, n = fb.block->num_states(); i < n; ++i)
+        if (!std::isfinite(d[i])) {
+          note_nonfinite(b, "derivative of state " + std::to_string(i), t);
+          return 1;
+        }
+    }
+    return 0;
+  }
+
+  int roots(double t, const double* x, double* g) override {
+    set_frame(t, x);
+    if (!eval_outputs(false)) return 1;
+    for (int b : model_.zc_blocks()) {
+      const FlatBlock& fb = model_.blocks()[b];
+      fb.block->calc_zero_crossings(contexts_[b], g + fb.zc_offset);
+    }
+    return 0;
+  }
+
+ private:
+  struct SampleClock {
+    int block;
+    int sample;
+    long k;  // index of the next hit
+  };
+  struct Logged {
+    int offset;
+    int width;
+  };
+
+  void set_frame(double t, const double* x) {
+    frame_.t = t;
+    frame_.x = const_cast<double*>(x);  // Context exposes it read-only
+  }
+
+  // Evaluates every output in schedule order. `strict`: a non-finite value is an error now;
+  // otherwise it is noted and reported as recoverable (CVODE retries with a smaller step).
+  bool eval_outputs(bool strict) {
+    const auto& blocks = model_.blocks();
+    for (const OutputEval& e : model_.schedule()) {
+      const FlatBlock& fb = blocks[e.block];
+      double* y = signals_.data() + fb.slots.output_offsets[e.port];
+      fb.block->calc_output(contexts_[e.block], e.port, y);
+      for (int k = 0, w = fb.block->outputs()[e.port].width; k < w; ++k)
+        if (!std::isfinite(y[k])) {
+          note_nonfinite(e.block, "output \"" + fb.block->outputs()[e.port].name + "\"", frame_.t);
+          if (strict) throw_nonfinite();
+          return false;
+        }
+    }
+    return true;
+  }
+
+  void note_nonfinite(int b, const std::string& what, double t) {
+    const FlatBlock& fb = model_.blocks()[b];
+    nonfinite_ = describe_block(fb.path, fb.type) + ": " + what + " is NaN or infinite at t = " +
+                 fmt_time(t);
+    nonfinite_time_ = t;
+  }
+
+  [[noreturn]] void throw_nonfinite() {
+    throw SolverError(nonfinite_,
+                      "check the block's parameters and inputs (division by zero, log or sqrt "
+                      "of a negative value, an unstable loop)",
+                      nonfinite_time_);
+  }
+
+  void select_log() {
+    const auto& sigs = model_.signals();
+    if (opt_.log.empty()) {
+      for (const auto& s : sigs) add_logged(s);
+      return;
+    }
+    for (const auto& name : opt_.log) {
+      if (const SignalInfo* s = model_.find_signal(name)) {
+        add_logged(*s);
+        continue;
+      }
+      const int b = model_.find_block(name);
+      if (b >= 0) {
+        for (const auto& s : sigs)
+          if (s.block == b) add_logged(s);
+        continue;
+      }
+      std::vector<std::string> names;
+      for (const auto& s : sigs) names.push_back(s.name);
+      throw DiagramError("cannot log \"" + name + "\": no such signal",
+                         suggestion_hint(name, names));
+    }
+  }
+
+  void add_logged(const SignalInfo& s) {
+    for (const auto& existing : result_.series)
+      if (existing.name == s.name) return;
+    logged_.push_back({s.offset, s.width});
+    result_.series.push_back({s.name, s.width, {}});
+  }
+
+  void setup_output_grid() {
+    if (!opt_.output_times.empty()) {
+      for (double t : opt_.output_times)
+        if (t >= opt_.t_start && t <= opt_.t_end) grid_.push_back(t);
+      std::sort(grid_.begin(), grid_.end());
+      grid_.erase(std::unique(grid_.begin(), grid_.end()), grid_.end());
+    } else if (opt_.output_step > 0) {
+      const double span = opt_.t_end - opt_.t_start;
+      const long n = static_cast<long>(std::floor(span / opt_.output_step * (1 + 1e-12)));
+      for (long k = 0; k <= n; ++k) grid_.push_back(opt_.t_start + k * opt_.output_step);
+      if (opt_.t_end - grid_.back() > 1e-9 * opt_.output_step) grid_.push_back(opt_.t_end);
+    }
+    every_step_ = grid_.empty() || opt_.log_steps;
+    const std::size_t rows = grid_.size() + (every_step_ ? 1024 : 0);
+    result_.t.reserve(rows);
+    for (std::size_t i = 0; i < logged_.size(); ++i)
+      result_.series[i].data.reserve(rows * logged_[i].width);
+  }
+
+  void record(double t) {
+    result_.t.push_back(t);
+    for (std::size_t i = 0; i < logged_.size(); ++i) {
+      const double* v = signals_.data() + logged_[i].offset;
+      result_.series[i].data.insert(result_.series[i].data.end(), v, v + logged_[i].width);
+    }
+  }
+
+  // Log grid points in (t_prev, t_new) from the dense output of the step just taken.
+  void log_inside_step(double t_new) {
+    while (next_grid_ < grid_.size() && grid_[next_grid_] < t_new) {
+      const double tq = grid_[next_grid_++];
+      integ_->interpolate(tq, tmp_.data());
+      set_frame(tq, tmp_.data());
+      eval_outputs(true);
+      record(tq);
+    }
+  }
+
+  // Log at the current instant (state x_) if it is a grid point, or for every-step logging.
+  void log_now(double t) {
+    bool on_grid = false;
+    while (next_grid_ < grid_.size() && grid_[next_grid_] <= t) {
+      on_grid = true;
+      ++next_grid_;
+    }
+    if (on_grid || every_step_) record(t);
+  }
+
+  double sample_time(const SampleClock& c) const {
+    const SampleTime& s = model_.blocks()[c.block].block->sample_times()[c.sample];
+    return s.offset + static_cast<double>(c.k) * s.period;
+  }
+
+  double next_event_time() {
+    double t = kInfinity;
+    for (int b : event_blocks_) t = std::min(t, model_.blocks()[b].block->next_time_event(contexts_[b]));
+    for (const auto& c : samples_) t = std::min(t, sample_time(c));
+    return t;
+  }
+
+  bool due(double t_event, double t) const {
+    return t_event <= t + 1e-13 * std::max(1.0, std::fabs(t));
+  }
+
+  // Runs every time event and sample hit due at time t (state x_). Returns true if any ran.
+  bool handle_time_events(double t) {
+    bool any = false;
+    for (int round = 0;; ++round) {
+      if (round > opt_.max_consecutive_events)
+        throw SolverError("more than " + std::to_string(opt_.max_consecutive_events) +
+                              " rounds of time events at t = " + fmt_time(t),
+                          "a block keeps scheduling events at the current time", t);
+      bool ran = false;
+      for (int b : event_blocks_) {
+        const Block& blk = *model_.blocks()[b].block;
+        if (!due(blk.next_time_event(contexts_[b]), t)) continue;
+        EventContext ec(&frame_, &model_.blocks()[b].slots, &changed_);
+        blk.on_time_event(ec);
+        ++result_.stats.time_events;
+        add_event(t, b, "time event");
+        ran = true;
+      }
+      if (ran) eval_outputs(true);
+      bool sampled = false;
+      for (auto& c : samples_) {
+        if (!due(sample_time(c), t)) continue;
+        EventContext ec(&frame_, &model_.blocks()[c.block].slots, &changed_);
+        model_.blocks()[c.block].block->on_sample_hit(c.sample, ec);
+        ++c.k;
+        ++result_.stats.sample_hits;
+        sampled = true;
+      }
+      if (sampled) {
+        changed_ = true;
+        eval_outputs(true);
+      }
+      if (!ran && !sampled) return any;
+      any = true;
+    }
+  }
+
+  bool handle_zero_crossings(double t) {
+    root_flags_.assign(model_.num_zero_crossings(), 0);
+    integ_->root_info(root_flags_);
+    bool any = false;
+    for (std::size_t i = 0; i < root_flags_.size(); ++i) {
+      if (root_flags_[i] == 0) continue;
+      const auto [b, z] = zc_owner_[i];
+      const FlatBlock& fb = model_.blocks()[b];
+      EventContext ec(&frame_, &fb.slots, &changed_);
+      const bool rising = root_flags_[i] > 0;
+      fb.block->on_zero_crossing(z, rising, ec);
+      ++result_.stats.zero_crossings;
+      add_event(t, b,
+                "zero crossing \"" + fb.block->zero_crossings()[z].name + "\" (" +
+                    (rising ? "rising" : "falling") + ")");
+      any = true;
+    }
+    if (any) eval_outputs(true);
+    return any;
+  }
+
+  void add_event(double t, int b, std::string what) {
+    if (result_.events.size() < 100000)
+      result_.events.push_back({t, model_.blocks()[b].path, std::move(what)});
+  }
+
+  void guard_chattering(double t) {
+    const double gap = opt_.min_event_gap * std::max(1.0, std::fabs(t));
+    consecutive_ = (t - last_event_time_ <= gap) ? consecutive_ + 1 : 0;
+    last_event_time_ = t;
+    if (consecutive_ >= opt_.max_consecutive_events) {
+      std::string who = result_.events.empty() ? std::string("?")
+                                               : result_.events.back().block + ": " +
+                                                     result_.events.back().what;
+      throw SolverError("chattering: " + std::to_string(consecutive_) +
+                            " consecutive events within " + fmt_time(gap) + " s of each other near t = " +
+                            fmt_time(t) + " (last: " + who + ")",
+                        "the model switches endlessly (e.g. an ideal sign or relay in a sliding "
+                        "mode); add a boundary layer or hysteresis",
+                        t);
+    }
+  }
+
+  void loop();
+
+  const Model& model_;
+  SimOptions opt_;
+  Frame frame_;
+  std::vector<double> x_, tmp_, xd_, signals_, zc_;
+  std::vector<std::unique_ptr<Work>> owned_work_;
+  std::vector<Work*> work_;
+  std::vector<Context> contexts_;
+  std::vector<SampleClock> samples_;
+  std::vector<int> event_blocks_;
+  std::vector<std::pair<int, int>> zc_owner_;
+  std::vector<int> root_flags_;
+  std::vector<Logged> logged_;
+  std::vector<double> grid_;
+  std::size_t next_grid_ = 0;
+  bool every_step_ = false;
+  bool changed_ = false;
+  std::unique_ptr<CvodeIntegrator> integ_;
+  Result result_;
+  std::string nonfinite_;
+  double nonfinite_time_ = 0;
+  int consecutive_ = 0;
+  long steps_ = 0;
+  double last_event_time_ = -kInfinity;
+};
+
+void Run::loop() {
+  const double t0 = opt_.t_start;
+  set_frame(t0, x_.data());
+  for (std::size_t b = 0; b < model_.blocks().size(); ++b) {
+    EventContext ec(&frame_, &model_.blocks()[b].slots, &changed_);
+    model_.blocks()[b].block->initialize(ec);
+  }
+  for (auto& c : samples_) {  // first hit at or after t0
+    const SampleTime& s = model_.blocks()[c.block].block->sample_times()[c.sample];
+    c.k = std::max(0L, static_cast<long>(std::ceil((t0 - s.offset) / s.period - 1e-9)));
+  }
+  eval_outputs(true);
+  handle_time_events(t0);
+  log_now(t0);
+
+  IntegratorSettings is;
+  is.bdf = opt_.method == Method::Bdf;
+  is.rtol = opt_.rtol;
+  is.atol = opt_.atol;
+  double hmax = opt_.max_step > 0 ? opt_.max_step : kInfinity;
+  for (const auto& fb : model_.blocks()) hmax = std::min(hmax, fb.block->max_step());
+  is.max_step = std::isfinite(hmax) ? hmax : 0.0;
+  is.initial_step = opt_.initial_step;
+  for (const auto& fb : model_.blocks())
+    for (const auto& z : fb.block->zero_crossings()) is.root_directions.push_back(static_cast<int>(z.direction));
+  integ_ = std::make_unique<CvodeIntegrator>(*this, static_cast<int>(x_.size()), t0, x_.data(), is);
+
+  double t = t0;
+  const double t_end = opt_.t_end;
+  while (t < t_end) {
+    const double t_stop = std::min(t_end, next_event_time());
+    if (!(t_stop > t))
+      throw SolverError("internal: an event at t = " + fmt_time(t_stop) + " was not handled", "", t);
+    if (steps_ >= opt_.max_steps)
+      throw SolverError("reached max_steps = " + std::to_string(opt_.max_steps) + " at t = " +
+                            fmt_time(t),
+                        "raise max_steps, or look for fast dynamics or chattering", t);
+    CvodeIntegrator::Outcome outcome;
+    try {
+      outcome = integ_->step(t_stop);
+    } catch (const SolverError&) {
+      if (!nonfinite_.empty()) throw_nonfinite();  // the root cause CVODE could not step past
+      throw;
+    }
+    nonfinite_.clear();
+    ++steps_;
+    const double t_new = integ_->time();
+    log_inside_step(t_new);
+    std::copy(integ_->state(), integ_->state() + x_.size(), x_.begin());
+    set_frame(t_new, x_.data());
+    eval_outputs(true);
+    for (int b : model_.hook_blocks())
+      model_.blocks()[b].block->on_step_accepted(contexts_[b], *work_[b]);
+
+    changed_ = false;
+    bool event = false;
+    if (outcome == CvodeIntegrator::Outcome::Root) {
+      if (opt_.log_events) record(t_new);
+      event = handle_zero_crossings(t_new);
+    }
+    if (outcome == CvodeIntegrator::Outcome::StopTime && t_new < t_end) {
+      if (opt_.log_events) record(t_new);
+      event = handle_time_events(t_new) || event;
+    }
+    if (event) {
+      guard_chattering(t_new);
+      if (opt_.log_events) record(t_new);
+      integ_->reinit(t_new, x_.data());
+    }
+    log_now(t_new);
+    t = t_new;
+  }
+}
+
+Result Run::run() {
+  try {
+    loop();
+  } catch (Error& e) {
+    result_.ok = false;
+    result_.error = e.what();
+    if (integ_) result_.stats = merge_stats(result_.stats, integ_->stats());
+    auto partial = std::make_shared<Result>(std::move(result_));
+    if (auto* se = dynamic_cast<SolverError*>(&e)) {
+      se->set_partial_result(partial);
+      throw;
+    }
+    SolverError wrapped(e.what(), "", frame_.t);
+    wrapped.set_partial_result(partial);
+    throw wrapped;
+  } catch (const std::exception& e) {
+    result_.ok = false;
+    result_.error = e.what();
+    SolverError wrapped(std::string("unexpected error: ") + e.what(), "", frame_.t);
+    wrapped.set_partial_result(std::make_shared<Result>(std::move(result_)));
+    throw wrapped;
+  }
+  result_.stats = merge_stats(result_.stats, integ_->stats());
+  return std::move(result_);
+}
+
+}  // namespace
+
+Result simulate(const Model& model, const SimOptions& options) {
+  check_options(options);
+  Run run(model, options);
+  return run.run();
+}
+
+Result simulate(const Diagram& diagram, const SimOptions& options) {
+  const Model model(diagram);
+  return simulate(model, options);
+}
+
+}  // namespace blocksim

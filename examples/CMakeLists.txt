@@ -1,0 +1,2 @@
+add_executable(dc_motor_example dc_motor.cpp)
+target_link_libraries(dc_motor_example PRIVATE blocksim blocksim_warnings)

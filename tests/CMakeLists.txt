@@ -1,0 +1,7 @@
+find_package(GTest REQUIRED)
+file(GLOB BLOCKSIM_TEST_SOURCES CONFIGURE_DEPENDS core/*.cpp blocks/*.cpp)
+add_executable(blocksim_tests ${BLOCKSIM_TEST_SOURCES})
+target_link_libraries(blocksim_tests PRIVATE blocksim GTest::gtest_main blocksim_warnings)
+target_include_directories(blocksim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+include(GoogleTest)
+gtest_discover_tests(blocksim_tests DISCOVERY_TIMEOUT 60)
