@@ -7,4 +7,5 @@ target_sources(blocksim PRIVATE
   src/gain.cpp
   src/sum.cpp
   src/integrator.cpp
+  src/hit_crossing.cpp
 )

@@ -2,6 +2,7 @@
 
 #include "blocksim/blocks/constant.hpp"
 #include "blocksim/blocks/gain.hpp"
+#include "blocksim/blocks/hit_crossing.hpp"
 #include "blocksim/blocks/integrator.hpp"
 #include "blocksim/blocks/step.hpp"
 #include "blocksim/blocks/subsystem.hpp"
@@ -18,6 +19,7 @@ void register_builtin_blocks(Registry& r) {
   r.add<Gain>();
   r.add<Sum>();
   r.add<Integrator>();
+  r.add<HitCrossing>();
 }
 
 }  // namespace blocksim

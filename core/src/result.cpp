@@ -1,8 +1,8 @@
 #include "blocksim/result.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <fstream>
-#include <iomanip>
 #include <ostream>
 
 #include "blocksim/errors.hpp"
@@ -46,6 +46,15 @@ double Result::at(const std::string& name, double tq, int k) const {
   return col[i - 1] + (col[i] - col[i - 1]) * (tq - t0) / (t1 - t0);
 }
 
+namespace {
+// Shortest text that reads back to the same double.
+void put(std::ostream& os, double x) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  os.write(buf, r.ptr - buf);
+}
+}  // namespace
+
 void Result::write_csv(std::ostream& os) const {
   os << "t";
   for (const auto& s : series) {
@@ -55,11 +64,14 @@ void Result::write_csv(std::ostream& os) const {
       for (int k = 0; k < s.width; ++k) os << ',' << s.name << '[' << k << ']';
     }
   }
-  os << '\n' << std::setprecision(17);
+  os << '\n';
   for (std::size_t i = 0; i < t.size(); ++i) {
-    os << t[i];
+    put(os, t[i]);
     for (const auto& s : series)
-      for (int k = 0; k < s.width; ++k) os << ',' << s.data[i * s.width + k];
+      for (int k = 0; k < s.width; ++k) {
+        os << ',';
+        put(os, s.data[i * s.width + k]);
+      }
     os << '\n';
   }
 }

@@ -139,6 +139,7 @@ class Run final : public OdeSystem {
       fb.block->calc_output(contexts_[e.block], e.port, y);
       for (int k = 0, w = fb.block->outputs()[e.port].width; k < w; ++k)
         if (!std::isfinite(y[k])) {
+          if (strict) nonfinite_.clear();
           note_nonfinite(e.block, "output \"" + fb.block->outputs()[e.port].name + "\"", frame_.t);
           if (strict) throw_nonfinite();
           return false;
@@ -147,7 +148,10 @@ class Run final : public OdeSystem {
     return true;
   }
 
+  // Keeps the first non-finite value since the last accepted step: the root cause, not the
+  // states CVODE's retries may have spoiled after it.
   void note_nonfinite(int b, const std::string& what, double t) {
+    if (!nonfinite_.empty()) return;
     const FlatBlock& fb = model_.blocks()[b];
     nonfinite_ = describe_block(fb.path, fb.type) + ": " + what + " is NaN or infinite at t = " +
                  fmt_time(t);
@@ -336,6 +340,19 @@ class Run final : public OdeSystem {
     }
   }
 
+  // Steps that no longer advance time (e.g. every trial past some t fails): stop with the cause.
+  void guard_stall(double t, double t_new) {
+    stalled_ = (t_new - t <= 1e-12 * std::max(1.0, std::fabs(t))) ? stalled_ + 1 : 0;
+    if (stalled_ < 500) return;
+    const std::string cause = last_nonfinite_.empty() ? "" : last_nonfinite_ + "; ";
+    throw SolverError(cause + "the solver is stuck at t = " + fmt_time(t_new) + ": " +
+                          std::to_string(stalled_) + " steps in a row advanced less than 1e-12 s",
+                      last_nonfinite_.empty()
+                          ? "look for a singularity or a discontinuity without a zero crossing"
+                          : "the model cannot be evaluated past this time; check that block",
+                      t_new);
+  }
+
   void loop();
 
   const Model& model_;
@@ -358,7 +375,9 @@ class Run final : public OdeSystem {
   Result result_;
   std::string nonfinite_;
   double nonfinite_time_ = 0;
+  std::string last_nonfinite_;
   int consecutive_ = 0;
+  int stalled_ = 0;
   long steps_ = 0;
   double last_event_time_ = -kInfinity;
 };
@@ -407,6 +426,7 @@ void Run::loop() {
       if (!nonfinite_.empty()) throw_nonfinite();  // the root cause CVODE could not step past
       throw;
     }
+    if (!nonfinite_.empty()) last_nonfinite_ = nonfinite_;
     nonfinite_.clear();
     ++steps_;
     const double t_new = integ_->time();
@@ -423,14 +443,16 @@ void Run::loop() {
       if (opt_.log_events) record(t_new);
       event = handle_zero_crossings(t_new);
     }
-    if (outcome == CvodeIntegrator::Outcome::StopTime && t_new < t_end) {
+    if (outcome == CvodeIntegrator::Outcome::StopTime) {  // sample hits at t_end count too
       if (opt_.log_events) record(t_new);
       event = handle_time_events(t_new) || event;
     }
+    if (!event) guard_stall(t, t_new);
     if (event) {
+      stalled_ = 0;
       guard_chattering(t_new);
       if (opt_.log_events) record(t_new);
-      integ_->reinit(t_new, x_.data());
+      if (t_new < t_end) integ_->reinit(t_new, x_.data());
     }
     log_now(t_new);
     t = t_new;

@@ -1,0 +1,136 @@
+// Run-time failures: NaN/Inf naming the block, CVODE flags by name, exceptions from blocks, and
+// the partial result that every failing run keeps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "blocksim/block.hpp"
+#include "blocksim/diagram.hpp"
+#include "blocksim/simulator.hpp"
+#include "test_support.hpp"
+
+using namespace blocksim;
+
+namespace {
+
+// y = log(u): NaN once u < 0.
+class Log : public Block {
+ public:
+  Log() {
+    add_input("u");
+    add_output("y");
+  }
+  void calc_output(const Context& ctx, int, double* y) const override { y[0] = std::log(ctx.in(0)); }
+};
+
+// dx/dt = sqrt(0.5 - t): NaN for every t past 0.5.
+class BlowUp : public Block {
+ public:
+  BlowUp() {
+    add_output("y", 1, Feedthrough::none());
+    add_states({0.0});
+  }
+  void calc_output(const Context& ctx, int, double* y) const override { y[0] = ctx.x()[0]; }
+  void calc_derivatives(const Context& ctx, double* dx) const override {
+    dx[0] = std::sqrt(0.5 - ctx.time());
+  }
+};
+
+class Throws : public Block {
+ public:
+  Throws() {
+    add_output("y", 1, Feedthrough::none());
+    add_states({0.0});
+  }
+  void calc_output(const Context& ctx, int, double* y) const override { y[0] = ctx.x()[0]; }
+  void calc_derivatives(const Context& ctx, double* dx) const override {
+    if (ctx.time() > 0.25) throw std::runtime_error("sensor model out of range");
+    dx[0] = 1.0;
+  }
+};
+
+Diagram log_of_falling_ramp() {
+  // u = 1 - t: log(u) is NaN after t = 1.
+  Diagram d;
+  d.add("Constant", "minus_one", {{"value", {-1.0}}});
+  d.add("Integrator", "u", {{"x0", {1.0}}});
+  d.add_block("log", std::make_shared<Log>(), "Log");
+  d.connect("minus_one.y", "u.u");
+  d.connect("u.y", "log.u");
+  return d;
+}
+
+}  // namespace
+
+TEST(SolverErrors, NanOutputNamesTheBlockAndKeepsPartialResults) {
+  SimOptions opt;
+  opt.t_end = 2.0;
+  opt.output_step = 0.1;
+  try {
+    simulate(log_of_falling_ramp(), opt);
+    FAIL() << "expected SolverError";
+  } catch (const SolverError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("block \"log\" (type Log): output \"y\" is NaN or infinite"),
+              std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("Hint:"), std::string::npos) << msg;
+    ASSERT_TRUE(e.partial_result());
+    const Result& r = *e.partial_result();
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.error, msg);
+    ASSERT_GE(r.t.size(), 10u);  // t = 0 .. 0.9 at least
+    EXPECT_LE(r.t.back(), 1.0);
+    EXPECT_NEAR(r.at("log.y", 0.5), std::log(0.5), 1e-6);
+  }
+}
+
+TEST(SolverErrors, NonFiniteDerivativeNamesTheBlock) {
+  Diagram d;
+  d.add_block("blow", std::make_shared<BlowUp>(), "BlowUp");
+  SimOptions opt;
+  opt.t_end = 2.0;
+  EXPECT_THROW_MSG(simulate(d, opt), SolverError,
+                   "block \"blow\" (type BlowUp): derivative of state 0 is NaN or infinite at t = 0.5");
+}
+
+TEST(SolverErrors, CvodeFlagIsNamed) {
+  Diagram d;
+  d.add("Constant", "c");
+  d.add("Integrator", "i", {{"x0", {1.0}}});
+  d.connect("c.y", "i.u");
+  SimOptions opt;
+  opt.t_end = 1.0;
+  opt.rtol = 1e-20;  // far below machine precision
+  opt.atol = 1e-20;
+  EXPECT_THROW_MSG(simulate(d, opt), SolverError, "CV_TOO_MUCH_ACC", "loosen rtol/atol");
+}
+
+TEST(SolverErrors, ExceptionInBlockDoesNotCrossCvode) {
+  Diagram d;
+  d.add_block("bad", std::make_shared<Throws>(), "Throws");
+  SimOptions opt;
+  opt.t_end = 1.0;
+  opt.output_step = 0.05;
+  try {
+    simulate(d, opt);
+    FAIL() << "expected SolverError";
+  } catch (const SolverError& e) {
+    EXPECT_NE(std::string(e.what()).find("sensor model out of range"), std::string::npos);
+    ASSERT_TRUE(e.partial_result());
+    EXPECT_GE(e.partial_result()->t.size(), 5u);
+  }
+}
+
+TEST(SolverErrors, MaxStepsStopsTheRun) {
+  Diagram d;
+  d.add("Constant", "c");
+  d.add("Integrator", "i");
+  d.connect("c.y", "i.u");
+  SimOptions opt;
+  opt.t_end = 1.0;
+  opt.max_step = 1e-3;
+  opt.max_steps = 10;
+  EXPECT_THROW_MSG(simulate(d, opt), SolverError, "reached max_steps = 10", "raise max_steps");
+}
