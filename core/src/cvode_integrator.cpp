@@ -115,7 +115,9 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, int n, double t0, const doub
         "CVodeSetLinearSolver");
   if (s.max_step > 0) check(CVodeSetMaxStep(mem_, s.max_step), "CVodeSetMaxStep");
   if (s.initial_step > 0) check(CVodeSetInitStep(mem_, s.initial_step), "CVodeSetInitStep");
-  check(CVodeSetMaxNumSteps(mem_, -1), "CVodeSetMaxNumSteps");  // we count steps ourselves
+  // Per call in normal mode; the run's total is counted by the simulator.
+  check(CVodeSetMaxNumSteps(mem_, 500), "CVodeSetMaxNumSteps");
+  dky_ = N_VMake_Serial(n, N_VGetArrayPointer(BS_Y), BS_CTX);
   if (!s.root_directions.empty()) {
     const int nr = static_cast<int>(s.root_directions.size());
     check(CVodeRootInit(mem_, nr, &CvodeCallbacks::roots), "CVodeRootInit");
@@ -130,6 +132,7 @@ CvodeIntegrator::~CvodeIntegrator() {
   if (ls_) SUNLinSolFree(static_cast<SUNLinearSolver>(ls_));
   if (a_) SUNMatDestroy(static_cast<SUNMatrix>(a_));
   if (y_) N_VDestroy(BS_Y);
+  if (dky_) N_VDestroy(static_cast<N_Vector>(dky_));
   if (sunctx_) {
     SUNContext ctx = BS_CTX;
     SUNContext_Free(&ctx);
@@ -138,25 +141,47 @@ CvodeIntegrator::~CvodeIntegrator() {
 
 const double* CvodeIntegrator::state() const { return N_VGetArrayPointer(BS_Y); }
 
-CvodeIntegrator::Outcome CvodeIntegrator::step(double t_stop) {
+CvodeIntegrator::Outcome CvodeIntegrator::advance(double tout, double t_stop, bool one_step) {
   check(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");
   sunrealtype tret = t_;
-  const int flag = CVode(mem_, t_stop, BS_Y, &tret, CV_ONE_STEP);
+  const int flag = CVode(mem_, tout, BS_Y, &tret, one_step ? CV_ONE_STEP : CV_NORMAL);
+  if (flag == CV_TOO_MUCH_WORK && !one_step) {
+    t_ = tret;
+    return Outcome::Busy;
+  }
   if (flag < 0) fail(flag, "CVode");
   t_ = tret;
   if (flag == CV_ROOT_RETURN) return Outcome::Root;
-  if (flag == CV_TSTOP_RETURN) {
+  if (flag == CV_TSTOP_RETURN || (!one_step && tout == t_stop)) {
     t_ = t_stop;  // exact, so that events scheduled at t_stop compare equal
     return Outcome::StopTime;
   }
-  return Outcome::Step;
+  if (!one_step) t_ = tout;
+  return Outcome::Reached;
+}
+
+double CvodeIntegrator::last_step() const {
+  sunrealtype h = 0;
+  CVodeGetLastStep(mem_, &h);
+  return h;
+}
+
+double CvodeIntegrator::internal_time() const {
+  sunrealtype t = t_;
+  CVodeGetCurrentTime(mem_, &t);
+  return t;
+}
+
+long CvodeIntegrator::steps() const {
+  long n = 0;
+  CVodeGetNumSteps(mem_, &n);
+  return n + carried_.steps;
 }
 
 void CvodeIntegrator::interpolate(double t, double* out) const {
-  N_Vector v = N_VMake_Serial(n_, out, BS_CTX);
-  const int flag = CVodeGetDky(mem_, t, 0, v);
-  N_VDestroy(v);
-  check(flag, "CVodeGetDky");
+  N_Vector v = static_cast<N_Vector>(dky_);
+  N_VSetArrayPointer(out, v);
+  check(CVodeGetDky(mem_, t, 0, v), "CVodeGetDky");
 }
 
 void CvodeIntegrator::reinit(double t, const double* x) {

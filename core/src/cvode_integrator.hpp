@@ -31,7 +31,9 @@ struct IntegratorSettings {
 
 class CvodeIntegrator {
  public:
-  enum class Outcome { Step, StopTime, Root };
+  // Reached: tout (normal mode) or the end of one internal step; Busy: the per-call step budget
+  // ran out before tout (normal mode), the state is at the last internal step.
+  enum class Outcome { Reached, Busy, StopTime, Root };
 
   CvodeIntegrator(OdeSystem& system, int n, double t0, const double* x0,
                   const IntegratorSettings& settings);
@@ -39,8 +41,12 @@ class CvodeIntegrator {
   CvodeIntegrator(const CvodeIntegrator&) = delete;
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
 
-  // One internal step, never past t_stop. Throws SolverError or the callback's exception.
-  Outcome step(double t_stop);
+  // Advances towards tout, never past t_stop: in one-step mode one internal step, otherwise up
+  // to tout (interpolated by CVODE). Throws SolverError or the callback's exception.
+  Outcome advance(double tout, double t_stop, bool one_step);
+  double last_step() const;     // size of the last internal step
+  double internal_time() const;  // end of the last successful internal step
+  long steps() const;        // internal steps since construction
   double time() const { return t_; }
   const double* state() const;  // at time()
   // x(t) from the dense output of the last step; t must lie within it.
@@ -63,6 +69,7 @@ class CvodeIntegrator {
   void* y_ = nullptr;   // N_Vector
   void* a_ = nullptr;   // SUNMatrix
   void* ls_ = nullptr;  // SUNLinearSolver
+  void* dky_ = nullptr;  // N_Vector wrapping the caller's buffer for interpolate()
   SolverStats carried_;  // counters of previous re-initialisations
   mutable std::exception_ptr pending_;
   std::string last_message_;

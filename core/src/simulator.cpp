@@ -234,6 +234,27 @@ class Run final : public OdeSystem {
     }
   }
 
+  // After a failed call: log what the dense output of the last good internal step still holds.
+  void salvage_outputs(double t) {
+    const double tn = integ_->internal_time();
+    const std::string cause = nonfinite_;
+    while (next_grid_ < grid_.size() && grid_[next_grid_] <= tn) {
+      const double tq = grid_[next_grid_++];
+      if (tq <= t) continue;
+      try {
+        integ_->interpolate(tq, tmp_.data());
+        set_frame(tq, tmp_.data());
+        if (!eval_outputs(false)) break;
+        record(tq);
+      } catch (const Error&) {
+        continue;  // outside the last step's interpolation interval
+      } catch (...) {
+        break;
+      }
+    }
+    nonfinite_ = cause;
+  }
+
   // Log at the current instant (state x_) if it is a grid point, or for every-step logging.
   void log_now(double t) {
     bool on_grid = false;
@@ -341,8 +362,9 @@ class Run final : public OdeSystem {
   }
 
   // Steps that no longer advance time (e.g. every trial past some t fails): stop with the cause.
-  void guard_stall(double t, double t_new) {
-    stalled_ = (t_new - t <= 1e-12 * std::max(1.0, std::fabs(t))) ? stalled_ + 1 : 0;
+  void guard_stall(double t_new, long new_steps) {
+    const bool tiny = std::fabs(integ_->last_step()) <= 1e-12 * std::max(1.0, std::fabs(t_new));
+    stalled_ = tiny ? stalled_ + static_cast<int>(new_steps) : 0;
     if (stalled_ < 500) return;
     const std::string cause = last_nonfinite_.empty() ? "" : last_nonfinite_ + "; ";
     throw SolverError(cause + "the solver is stuck at t = " + fmt_time(t_new) + ": " +
@@ -378,7 +400,7 @@ class Run final : public OdeSystem {
   std::string last_nonfinite_;
   int consecutive_ = 0;
   int stalled_ = 0;
-  long steps_ = 0;
+  long steps_ = 0;  // internal steps at the previous return
   double last_event_time_ = -kInfinity;
 };
 
@@ -411,26 +433,33 @@ void Run::loop() {
 
   double t = t0;
   const double t_end = opt_.t_end;
+  // One internal step per call when blocks need every accepted step (or the user logs them);
+  // otherwise CVODE's normal mode, which interpolates to each output time itself.
+  const bool one_step = every_step_ || !model_.hook_blocks().empty();
   while (t < t_end) {
     const double t_stop = std::min(t_end, next_event_time());
     if (!(t_stop > t))
       throw SolverError("internal: an event at t = " + fmt_time(t_stop) + " was not handled", "", t);
-    if (steps_ >= opt_.max_steps)
-      throw SolverError("reached max_steps = " + std::to_string(opt_.max_steps) + " at t = " +
-                            fmt_time(t),
-                        "raise max_steps, or look for fast dynamics or chattering", t);
+    double tout = t_stop;
+    if (!one_step && next_grid_ < grid_.size()) tout = std::min(t_stop, grid_[next_grid_]);
     CvodeIntegrator::Outcome outcome;
     try {
-      outcome = integ_->step(t_stop);
-    } catch (const SolverError&) {
+      outcome = integ_->advance(tout, t_stop, one_step);
+    } catch (...) {
+      salvage_outputs(t);
       if (!nonfinite_.empty()) throw_nonfinite();  // the root cause CVODE could not step past
       throw;
     }
     if (!nonfinite_.empty()) last_nonfinite_ = nonfinite_;
     nonfinite_.clear();
-    ++steps_;
+    const long steps = integ_->steps();
+    if (steps >= opt_.max_steps)
+      throw SolverError("reached max_steps = " + std::to_string(opt_.max_steps) + " at t = " +
+                            fmt_time(integ_->time()),
+                        "raise max_steps, or look for fast dynamics or chattering",
+                        integ_->time());
     const double t_new = integ_->time();
-    log_inside_step(t_new);
+    if (one_step) log_inside_step(t_new);
     std::copy(integ_->state(), integ_->state() + x_.size(), x_.begin());
     set_frame(t_new, x_.data());
     eval_outputs(true);
@@ -447,13 +476,15 @@ void Run::loop() {
       if (opt_.log_events) record(t_new);
       event = handle_time_events(t_new) || event;
     }
-    if (!event) guard_stall(t, t_new);
     if (event) {
       stalled_ = 0;
       guard_chattering(t_new);
       if (opt_.log_events) record(t_new);
       if (t_new < t_end) integ_->reinit(t_new, x_.data());
+    } else {
+      guard_stall(t_new, steps - steps_);
     }
+    steps_ = steps;
     log_now(t_new);
     t = t_new;
   }

@@ -119,7 +119,10 @@ TEST(SolverErrors, ExceptionInBlockDoesNotCrossCvode) {
   } catch (const SolverError& e) {
     EXPECT_NE(std::string(e.what()).find("sensor model out of range"), std::string::npos);
     ASSERT_TRUE(e.partial_result());
-    EXPECT_GE(e.partial_result()->t.size(), 5u);
+    // Everything the solver had accepted before the failing trial at t > 0.25 is kept.
+    ASSERT_GE(e.partial_result()->t.size(), 2u);
+    EXPECT_LE(e.partial_result()->t.back(), 0.25);
+    EXPECT_DOUBLE_EQ(e.partial_result()->at("bad.y", 0.05), 0.05);
   }
 }
 

@@ -1,0 +1,131 @@
+// Engine vs hand-written CVODE on the paper's DC-motor PI loop (t in [0, 0.5] s, output every
+// 1 ms, rtol 1e-6, atol 1e-9, BDF + dense LU). Prints the median time of each, the ratio, the
+// agreement of the two results, and the peak memory of each in a fresh process.
+//
+//   bench_dc_motor [repetitions]            run the comparison
+//   bench_dc_motor --memory MODE            (internal) one run, then print this process's peak RSS
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "blocksim/model.hpp"
+#include "blocksim/simulator.hpp"
+#include "dc_motor_model.hpp"
+#include "handwritten_dc_motor.hpp"
+
+namespace {
+
+blocksim::SimOptions options(double t_end) {
+  blocksim::SimOptions opt;
+  opt.t_end = t_end;
+  opt.output_step = 1e-3 * t_end / 0.5;  // always 501 samples
+  opt.rtol = 1e-6;
+  opt.atol = 1e-9;
+  opt.log = {"angle.y"};
+  return opt;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+long peak_rss_kib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+// Runs `self --memory mode` in a fresh process and returns the peak RSS it reports.
+long measure_in_child(const char* self, const char* mode) {
+  int fd[2];
+  if (pipe(fd) != 0) return -1;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fd[1], STDOUT_FILENO);
+    close(fd[0]);
+    execl(self, self, "--memory", mode, static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fd[1]);
+  char buf[64] = {0};
+  const ssize_t n = read(fd[0], buf, sizeof buf - 1);
+  close(fd[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return n > 0 ? std::atol(buf) : -1;
+}
+
+int memory_mode(const std::string& mode) {
+  if (mode == "engine") {
+    blocksim::simulate(dc_motor::pi_loop(), options(0.5));
+  } else if (mode == "engine-long") {  // 100x the simulated time, same number of samples
+    blocksim::simulate(dc_motor::pi_loop(), options(50.0));
+  } else if (mode == "handwritten") {
+    handwritten::run_dc_motor(0.5, 1e-3);
+  } else if (mode != "baseline") {
+    return 2;
+  }
+  std::printf("%ld\n", peak_rss_kib());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 3 && std::strcmp(argv[1], "--memory") == 0) return memory_mode(argv[2]);
+  const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 201;
+  using clock = std::chrono::steady_clock;
+
+  const blocksim::Model model(dc_motor::pi_loop());  // compile once, as a user re-running would
+  const blocksim::SimOptions opt = options(0.5);
+  std::vector<double> t_engine, t_hand, t_engine_compile;
+  blocksim::Result r;
+  handwritten::Output h;
+  for (int i = 0; i < reps; ++i) {  // interleaved, so drifts of the machine hit both alike
+    auto t0 = clock::now();
+    r = blocksim::simulate(model, opt);
+    auto t1 = clock::now();
+    h = handwritten::run_dc_motor(0.5, 1e-3);
+    auto t2 = clock::now();
+    blocksim::simulate(dc_motor::pi_loop(), opt);
+    auto t3 = clock::now();
+    t_engine.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    t_hand.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
+    t_engine_compile.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
+  }
+  double max_diff = 0;
+  const auto angle = r.column("angle.y");
+  for (std::size_t i = 0; i < angle.size() && i < h.angle.size(); ++i)
+    max_diff = std::max(max_diff, std::fabs(angle[i] - h.angle[i]));
+
+  const double me = median(t_engine), mh = median(t_hand), mc = median(t_engine_compile);
+  std::printf("DC-motor PI loop, t = [0, 0.5] s, 501 outputs, BDF, rtol 1e-6, atol 1e-9, %d runs\n",
+              reps);
+  std::printf("  hand-written CVODE : median %9.1f us  (%ld steps, %ld RHS evaluations)\n", mh,
+              h.steps, h.rhs_evals);
+  std::printf("  blocksim (compiled): median %9.1f us  (%ld steps, %ld RHS evaluations)\n", me,
+              r.stats.steps, r.stats.rhs_evals);
+  std::printf("  blocksim (build + compile + run): median %9.1f us\n", mc);
+  std::printf("  ratio engine / hand-written: %.3f   (build+compile+run: %.3f)\n", me / mh, mc / mh);
+  std::printf("  max |angle difference| on the 1 ms grid: %.2e\n", max_diff);
+
+  const long base = measure_in_child(argv[0], "baseline");
+  const long eng = measure_in_child(argv[0], "engine");
+  const long eng_long = measure_in_child(argv[0], "engine-long");
+  const long hand = measure_in_child(argv[0], "handwritten");
+  std::printf("peak RSS (fresh process; baseline with libraries loaded: %ld KiB)\n", base);
+  std::printf("  hand-written CVODE : %ld KiB (+%ld)\n", hand, hand - base);
+  std::printf("  blocksim           : %ld KiB (+%ld)\n", eng, eng - base);
+  std::printf("  blocksim, 100x longer simulated time, same 501 samples: %ld KiB (+%ld)\n", eng_long,
+              eng_long - base);
+  return 0;
+}

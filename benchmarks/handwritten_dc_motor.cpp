@@ -1,0 +1,74 @@
+#include "handwritten_dc_motor.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace handwritten {
+namespace {
+
+constexpr double J = 3.2284e-6, b = 3.5077e-6, L = 2.75e-6, R = 4.0, K = 0.0274;
+constexpr double kp = 17.0, ki = 200.0;
+
+// x = [theta, omega, current, integral of e];  e = 1 - theta,  V = kp e + ki z.
+int rhs(sunrealtype, N_Vector y, N_Vector ydot, void*) {
+  const double* x = N_VGetArrayPointer(y);
+  double* dx = N_VGetArrayPointer(ydot);
+  const double e = 1.0 - x[0];
+  const double v = kp * e + ki * x[3];
+  dx[0] = x[1];
+  dx[1] = (K * x[2] - b * x[1]) / J;
+  dx[2] = (v - R * x[2] - K * x[1]) / L;
+  dx[3] = e;
+  return 0;
+}
+
+void check(int flag) {
+  if (flag < 0) throw std::runtime_error("CVODE failed");
+}
+
+}  // namespace
+
+Output run_dc_motor(double t_end, double dt) {
+  SUNContext ctx;
+  check(SUNContext_Create(nullptr, &ctx));
+  N_Vector y = N_VNew_Serial(4, ctx);
+  N_VConst(0.0, y);
+  void* mem = CVodeCreate(CV_BDF, ctx);
+  check(CVodeInit(mem, rhs, 0.0, y));
+  check(CVodeSStolerances(mem, 1e-6, 1e-9));
+  SUNMatrix a = SUNDenseMatrix(4, 4, ctx);
+  SUNLinearSolver ls = SUNLinSol_Dense(y, a, ctx);
+  check(CVodeSetLinearSolver(mem, ls, a));
+  check(CVodeSetMaxNumSteps(mem, 100000));
+
+  Output out;
+  const long n = std::lround(t_end / dt);
+  out.t.reserve(n + 1);
+  out.angle.reserve(n + 1);
+  out.t.push_back(0.0);
+  out.angle.push_back(0.0);
+  sunrealtype t = 0;
+  for (long k = 1; k <= n; ++k) {
+    check(CVode(mem, k * dt, y, &t, CV_NORMAL));
+    out.t.push_back(t);
+    out.angle.push_back(N_VGetArrayPointer(y)[0]);
+  }
+  long nfe = 0, nfels = 0;
+  CVodeGetNumSteps(mem, &out.steps);
+  CVodeGetNumRhsEvals(mem, &nfe);
+  CVodeGetNumLinRhsEvals(mem, &nfels);
+  out.rhs_evals = nfe + nfels;
+  CVodeFree(&mem);
+  SUNLinSolFree(ls);
+  SUNMatDestroy(a);
+  N_VDestroy(y);
+  SUNContext_Free(&ctx);
+  return out;
+}
+
+}  // namespace handwritten
