@@ -115,7 +115,8 @@ int main(int argc, char** argv) {
   std::printf("  blocksim (compiled): median %9.1f us  (%ld steps, %ld RHS evaluations)\n", me,
               r.stats.steps, r.stats.rhs_evals);
   std::printf("  blocksim (build + compile + run): median %9.1f us\n", mc);
-  std::printf("  ratio engine / hand-written: %.3f   (build+compile+run: %.3f)\n", me / mh, mc / mh);
+  std::printf("  ratio engine / hand-written: %.3f   (build+compile+run: %.3f)\n", me / mh,
+              mc / mh);
   std::printf("  max |angle difference| on the 1 ms grid: %.2e\n", max_diff);
 
   const long base = measure_in_child(argv[0], "baseline");
@@ -125,7 +126,7 @@ int main(int argc, char** argv) {
   std::printf("peak RSS (fresh process; baseline with libraries loaded: %ld KiB)\n", base);
   std::printf("  hand-written CVODE : %ld KiB (+%ld)\n", hand, hand - base);
   std::printf("  blocksim           : %ld KiB (+%ld)\n", eng, eng - base);
-  std::printf("  blocksim, 100x longer simulated time, same 501 samples: %ld KiB (+%ld)\n", eng_long,
-              eng_long - base);
+  std::printf("  blocksim, 100x longer simulated time, same 501 samples: %ld KiB (+%ld)\n",
+              eng_long, eng_long - base);
   return 0;
 }

@@ -22,10 +22,10 @@ int main(int argc, char** argv) {
     const auto y = r.column("angle.y");
     for (std::size_t i = 0; i < y.size(); ++i)
       if (y[i] > peak) peak = y[i], t_peak = r.t[i];
-    std::printf("DC-motor PI loop: %zu samples, peak %.5f at t = %.4f s (1 ms grid), "
-                "final %.6f; %ld steps, %ld RHS evaluations\nwrote %s\n",
-                r.t.size(), peak, t_peak, y.back(), r.stats.steps, r.stats.rhs_evals,
-                out.c_str());
+    std::printf(
+        "DC-motor PI loop: %zu samples, peak %.5f at t = %.4f s (1 ms grid), "
+        "final %.6f; %ld steps, %ld RHS evaluations\nwrote %s\n",
+        r.t.size(), peak, t_peak, y.back(), r.stats.steps, r.stats.rhs_evals, out.c_str());
   } catch (const blocksim::Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -18,8 +18,8 @@ Gain::Gain(const Params& p) : k_(p.k), scalar_(p.k.size() == 1), width_(p.width)
     add_output("y", width_);
   } else {
     if (width_ != 1 && width_ != k_.cols())
-      throw ParamError("width", "must be 1 or cols(k) = " + std::to_string(k_.cols()) +
-                                    " for a matrix gain");
+      throw ParamError(
+          "width", "must be 1 or cols(k) = " + std::to_string(k_.cols()) + " for a matrix gain");
     add_input("u", static_cast<int>(k_.cols()));
     add_output("y", static_cast<int>(k_.rows()));
   }

@@ -10,11 +10,10 @@ Crossing parse_crossing(const std::string& text, const std::string& param) {
 }
 
 const ParamTable<HitCrossing::Params>& HitCrossing::param_table() {
-  static const auto t =
-      ParamTable<Params>()
-          .number("level", &Params::level, "", "level to detect")
-          .string("direction", &Params::direction, "which crossings count",
-                  check::one_of({"rising", "falling", "either"}));
+  static const auto t = ParamTable<Params>()
+                            .number("level", &Params::level, "", "level to detect")
+                            .string("direction", &Params::direction, "which crossings count",
+                                    check::one_of({"rising", "falling", "either"}));
   return t;
 }
 

@@ -9,15 +9,15 @@ void FlattenedBlock::calc_output(const Context&, int, double*) const {
 }
 
 const ParamTable<Inport::Params>& Inport::param_table() {
-  static const auto t = ParamTable<Params>().integer("width", &Params::width, "",
-                                                     "signal width", check::at_least(1));
+  static const auto t =
+      ParamTable<Params>().integer("width", &Params::width, "", "signal width", check::at_least(1));
   return t;
 }
 Inport::Inport(const Params& p) { add_output("y", p.width); }
 
 const ParamTable<Outport::Params>& Outport::param_table() {
-  static const auto t = ParamTable<Params>().integer("width", &Params::width, "",
-                                                     "signal width", check::at_least(1));
+  static const auto t =
+      ParamTable<Params>().integer("width", &Params::width, "", "signal width", check::at_least(1));
   return t;
 }
 Outport::Outport(const Params& p) { add_input("u", p.width); }

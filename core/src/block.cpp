@@ -45,7 +45,7 @@ int Block::add_output(std::string name, int width, Feedthrough ft) {
     for (int p : ft.ports()) {
       if (p < 0 || p >= static_cast<int>(inputs_.size()))
         throw DiagramError("output \"" + name + "\" declares feedthrough from input " +
-                           std::to_string(p) + ", which does not exist",
+                               std::to_string(p) + ", which does not exist",
                            "declare inputs before the outputs that read them");
       ports.push_back(p);
     }

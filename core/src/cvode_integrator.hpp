@@ -44,9 +44,9 @@ class CvodeIntegrator {
   // Advances towards tout, never past t_stop: in one-step mode one internal step, otherwise up
   // to tout (interpolated by CVODE). Throws SolverError or the callback's exception.
   Outcome advance(double tout, double t_stop, bool one_step);
-  double last_step() const;     // size of the last internal step
+  double last_step() const;      // size of the last internal step
   double internal_time() const;  // end of the last successful internal step
-  long steps() const;        // internal steps since construction
+  long steps() const;            // internal steps since construction
   double time() const { return t_; }
   const double* state() const;  // at time()
   // x(t) from the dense output of the last step; t must lie within it.
@@ -66,9 +66,9 @@ class CvodeIntegrator {
   double t_;
   void* sunctx_ = nullptr;  // SUNContext
   void* mem_ = nullptr;
-  void* y_ = nullptr;   // N_Vector
-  void* a_ = nullptr;   // SUNMatrix
-  void* ls_ = nullptr;  // SUNLinearSolver
+  void* y_ = nullptr;    // N_Vector
+  void* a_ = nullptr;    // SUNMatrix
+  void* ls_ = nullptr;   // SUNLinearSolver
   void* dky_ = nullptr;  // N_Vector wrapping the caller's buffer for interpolate()
   SolverStats carried_;  // counters of previous re-initialisations
   mutable std::exception_ptr pending_;

@@ -86,7 +86,8 @@ const BlockEntry& Diagram::entry(const std::string& name) const {
   if (it == index_.end()) {
     std::vector<std::string> names;
     for (const auto& e : entries_) names.push_back(e.name);
-    throw DiagramError("unknown block \"" + name.substr(0, 60) + "\"", suggestion_hint(name, names));
+    throw DiagramError("unknown block \"" + name.substr(0, 60) + "\"",
+                       suggestion_hint(name, names));
   }
   return entries_[it->second];
 }
@@ -109,9 +110,9 @@ PortRef Diagram::parse(const std::string& text, bool output) const {
   if (idx < 0) {
     std::string hint = suggestion_hint(port, names);
     if (hint.empty()) hint = std::string("it has no ") + dir + " ports";
-    throw DiagramError(describe_block(block, e.type) + ": no " + dir + " port \"" +
-                           port.substr(0, 60) + "\"",
-                       hint);
+    throw DiagramError(
+        describe_block(block, e.type) + ": no " + dir + " port \"" + port.substr(0, 60) + "\"",
+        hint);
   }
   return {block, idx};
 }

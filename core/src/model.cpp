@@ -135,11 +135,11 @@ Model::Model(const Diagram& diagram) {
     for (std::size_t i = 0; i < blk.inputs().size(); ++i) {
       const auto& drv = f.drivers[b][i];
       if (!drv && !blk.inputs()[i].optional)
-        throw DiagramError("input " + in_name(blocks_, b, static_cast<int>(i)) +
-                               " is not connected",
-                           "connect it, or feed it from a Constant block");
-      fb.slots.input_offsets.push_back(
-          drv ? blocks_[drv->block].slots.output_offsets[drv->port] : zero_slot);
+        throw DiagramError(
+            "input " + in_name(blocks_, b, static_cast<int>(i)) + " is not connected",
+            "connect it, or feed it from a Constant block");
+      fb.slots.input_offsets.push_back(drv ? blocks_[drv->block].slots.output_offsets[drv->port]
+                                           : zero_slot);
       fb.slots.input_widths.push_back(blk.inputs()[i].width);
       fb.slots.input_connected.push_back(drv ? 1 : 0);
     }
@@ -200,9 +200,10 @@ Model::Model(const Diagram& diagram) {
     text += signals_[from].name + " -> " + in_name(blocks_, signals_[to].block, via) + " -> ";
   }
   text += signals_[cycle[0]].name;
-  throw DiagramError("algebraic loop: " + text,
-                     "break the loop with a block whose output does not feed through "
-                     "(Integrator, TransferFunction with more poles than zeros, UnitDelay, Memory)");
+  throw DiagramError(
+      "algebraic loop: " + text,
+      "break the loop with a block whose output does not feed through "
+      "(Integrator, TransferFunction with more poles than zeros, UnitDelay, Memory)");
 }
 
 const SignalInfo* Model::find_signal(const std::string& name) const {

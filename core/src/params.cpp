@@ -9,12 +9,18 @@ namespace blocksim {
 
 const char* to_string(ParamKind kind) {
   switch (kind) {
-    case ParamKind::Number: return "number";
-    case ParamKind::Integer: return "integer";
-    case ParamKind::Boolean: return "boolean";
-    case ParamKind::String: return "string";
-    case ParamKind::Vector: return "vector";
-    case ParamKind::Matrix: return "matrix";
+    case ParamKind::Number:
+      return "number";
+    case ParamKind::Integer:
+      return "integer";
+    case ParamKind::Boolean:
+      return "boolean";
+    case ParamKind::String:
+      return "string";
+    case ParamKind::Vector:
+      return "vector";
+    case ParamKind::Matrix:
+      return "matrix";
   }
   return "?";
 }
@@ -152,7 +158,8 @@ std::vector<double> to_vector(const std::string& name, const Json& v, const Para
 }
 
 Eigen::MatrixXd to_matrix(const std::string& name, const Json& v, const ParamCheck& c) {
-  if (v.is_number() && !v.is_boolean()) return Eigen::MatrixXd::Constant(1, 1, to_number(name, v, c));
+  if (v.is_number() && !v.is_boolean())
+    return Eigen::MatrixXd::Constant(1, 1, to_number(name, v, c));
   if (!v.is_array())
     throw ParamError(name, "expected a matrix (array of rows), got " + json_kind(v));
   if (v.empty()) return Eigen::MatrixXd(0, 0);
@@ -205,7 +212,8 @@ void apply_params(const std::vector<ParamSpec>& specs, const Json& given, void* 
     spec->assign(target, it.value());
   }
   for (const auto& s : specs)
-    if (s.required && !values.contains(s.name)) throw ParamError(s.name, "missing required parameter");
+    if (s.required && !values.contains(s.name))
+      throw ParamError(s.name, "missing required parameter");
 }
 
 }  // namespace blocksim

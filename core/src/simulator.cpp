@@ -153,8 +153,8 @@ class Run final : public OdeSystem {
   void note_nonfinite(int b, const std::string& what, double t) {
     if (!nonfinite_.empty()) return;
     const FlatBlock& fb = model_.blocks()[b];
-    nonfinite_ = describe_block(fb.path, fb.type) + ": " + what + " is NaN or infinite at t = " +
-                 fmt_time(t);
+    nonfinite_ = describe_block(fb.path, fb.type) + ": " + what +
+                 " is NaN or infinite at t = " + fmt_time(t);
     nonfinite_time_ = t;
   }
 
@@ -272,7 +272,8 @@ class Run final : public OdeSystem {
 
   double next_event_time() {
     double t = kInfinity;
-    for (int b : event_blocks_) t = std::min(t, model_.blocks()[b].block->next_time_event(contexts_[b]));
+    for (int b : event_blocks_)
+      t = std::min(t, model_.blocks()[b].block->next_time_event(contexts_[b]));
     for (const auto& c : samples_) t = std::min(t, sample_time(c));
     return t;
   }
@@ -349,12 +350,12 @@ class Run final : public OdeSystem {
     consecutive_ = (t - last_event_time_ <= gap) ? consecutive_ + 1 : 0;
     last_event_time_ = t;
     if (consecutive_ >= opt_.max_consecutive_events) {
-      std::string who = result_.events.empty() ? std::string("?")
-                                               : result_.events.back().block + ": " +
-                                                     result_.events.back().what;
+      std::string who = result_.events.empty()
+                            ? std::string("?")
+                            : result_.events.back().block + ": " + result_.events.back().what;
       throw SolverError("chattering: " + std::to_string(consecutive_) +
-                            " consecutive events within " + fmt_time(gap) + " s of each other near t = " +
-                            fmt_time(t) + " (last: " + who + ")",
+                            " consecutive events within " + fmt_time(gap) +
+                            " s of each other near t = " + fmt_time(t) + " (last: " + who + ")",
                         "the model switches endlessly (e.g. an ideal sign or relay in a sliding "
                         "mode); add a boundary layer or hysteresis",
                         t);
@@ -428,7 +429,8 @@ void Run::loop() {
   is.max_step = std::isfinite(hmax) ? hmax : 0.0;
   is.initial_step = opt_.initial_step;
   for (const auto& fb : model_.blocks())
-    for (const auto& z : fb.block->zero_crossings()) is.root_directions.push_back(static_cast<int>(z.direction));
+    for (const auto& z : fb.block->zero_crossings())
+      is.root_directions.push_back(static_cast<int>(z.direction));
   integ_ = std::make_unique<CvodeIntegrator>(*this, static_cast<int>(x_.size()), t0, x_.data(), is);
 
   double t = t0;
@@ -439,7 +441,8 @@ void Run::loop() {
   while (t < t_end) {
     const double t_stop = std::min(t_end, next_event_time());
     if (!(t_stop > t))
-      throw SolverError("internal: an event at t = " + fmt_time(t_stop) + " was not handled", "", t);
+      throw SolverError("internal: an event at t = " + fmt_time(t_stop) + " was not handled", "",
+                        t);
     double tout = t_stop;
     if (!one_step && next_grid_ < grid_.size()) tout = std::min(t_stop, grid_[next_grid_]);
     CvodeIntegrator::Outcome outcome;
@@ -454,10 +457,9 @@ void Run::loop() {
     nonfinite_.clear();
     const long steps = integ_->steps();
     if (steps >= opt_.max_steps)
-      throw SolverError("reached max_steps = " + std::to_string(opt_.max_steps) + " at t = " +
-                            fmt_time(integ_->time()),
-                        "raise max_steps, or look for fast dynamics or chattering",
-                        integ_->time());
+      throw SolverError("reached max_steps = " + std::to_string(opt_.max_steps) +
+                            " at t = " + fmt_time(integ_->time()),
+                        "raise max_steps, or look for fast dynamics or chattering", integ_->time());
     const double t_new = integ_->time();
     if (one_step) log_inside_step(t_new);
     std::copy(integ_->state(), integ_->state() + x_.size(), x_.begin());

@@ -111,7 +111,7 @@ TEST(Events, IdealRelayTripsTheChatteringGuardWithPartialResults) {
     ASSERT_TRUE(e.partial_result());
     EXPECT_FALSE(e.partial_result()->ok);
     EXPECT_EQ(e.partial_result()->t.size(), 101u);  // t = 0 .. 1 on the 0.01 grid
-    EXPECT_NEAR(e.time(), 1.0, 1e-6);  // x reaches 0 at t = 1, then switches endlessly
+    EXPECT_NEAR(e.time(), 1.0, 1e-6);               // x reaches 0 at t = 1, then switches endlessly
   }
 }
 

@@ -21,7 +21,9 @@ class Log : public Block {
     add_input("u");
     add_output("y");
   }
-  void calc_output(const Context& ctx, int, double* y) const override { y[0] = std::log(ctx.in(0)); }
+  void calc_output(const Context& ctx, int, double* y) const override {
+    y[0] = std::log(ctx.in(0));
+  }
 };
 
 // dx/dt = sqrt(0.5 - t): NaN for every t past 0.5.
@@ -91,8 +93,9 @@ TEST(SolverErrors, NonFiniteDerivativeNamesTheBlock) {
   d.add_block("blow", std::make_shared<BlowUp>(), "BlowUp");
   SimOptions opt;
   opt.t_end = 2.0;
-  EXPECT_THROW_MSG(simulate(d, opt), SolverError,
-                   "block \"blow\" (type BlowUp): derivative of state 0 is NaN or infinite at t = 0.5");
+  EXPECT_THROW_MSG(
+      simulate(d, opt), SolverError,
+      "block \"blow\" (type BlowUp): derivative of state 0 is NaN or infinite at t = 0.5");
 }
 
 TEST(SolverErrors, CvodeFlagIsNamed) {

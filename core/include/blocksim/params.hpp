@@ -80,53 +80,59 @@ class ParamTable {
  public:
   ParamTable& number(const char* name, double P::*m, const char* unit, const char* doc,
                      ParamCheck c = {}) {
-    return add(name, ParamKind::Number, unit, doc, c,
-               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
-                 static_cast<P*>(p)->*m = param_value::to_number(n, v, ck);
-               },
-               [m](const void* p) { return param_value::from_number(static_cast<const P*>(p)->*m); });
+    return add(
+        name, ParamKind::Number, unit, doc, c,
+        [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+          static_cast<P*>(p)->*m = param_value::to_number(n, v, ck);
+        },
+        [m](const void* p) { return param_value::from_number(static_cast<const P*>(p)->*m); });
   }
   ParamTable& integer(const char* name, int P::*m, const char* unit, const char* doc,
                       ParamCheck c = {}) {
-    return add(name, ParamKind::Integer, unit, doc, c,
-               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
-                 static_cast<P*>(p)->*m = param_value::to_integer(n, v, ck);
-               },
-               [m](const void* p) { return Json(static_cast<const P*>(p)->*m); });
+    return add(
+        name, ParamKind::Integer, unit, doc, c,
+        [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+          static_cast<P*>(p)->*m = param_value::to_integer(n, v, ck);
+        },
+        [m](const void* p) { return Json(static_cast<const P*>(p)->*m); });
   }
   ParamTable& boolean(const char* name, bool P::*m, const char* doc) {
-    return add(name, ParamKind::Boolean, "", doc, {},
-               [m](void* p, const Json& v, const std::string& n, const ParamCheck&) {
-                 static_cast<P*>(p)->*m = param_value::to_boolean(n, v);
-               },
-               [m](const void* p) { return Json(static_cast<const P*>(p)->*m); });
+    return add(
+        name, ParamKind::Boolean, "", doc, {},
+        [m](void* p, const Json& v, const std::string& n, const ParamCheck&) {
+          static_cast<P*>(p)->*m = param_value::to_boolean(n, v);
+        },
+        [m](const void* p) { return Json(static_cast<const P*>(p)->*m); });
   }
   ParamTable& string(const char* name, std::string P::*m, const char* doc, ParamCheck c = {}) {
-    return add(name, ParamKind::String, "", doc, c,
-               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
-                 static_cast<P*>(p)->*m = param_value::to_string(n, v, ck);
-               },
-               [m](const void* p) { return Json(static_cast<const P*>(p)->*m); });
+    return add(
+        name, ParamKind::String, "", doc, c,
+        [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+          static_cast<P*>(p)->*m = param_value::to_string(n, v, ck);
+        },
+        [m](const void* p) { return Json(static_cast<const P*>(p)->*m); });
   }
-  ParamTable& vector(const char* name, std::vector<double> P::*m, const char* unit,
-                     const char* doc, ParamCheck c = {}) {
-    return add(name, ParamKind::Vector, unit, doc, c,
-               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
-                 static_cast<P*>(p)->*m = param_value::to_vector(n, v, ck);
-               },
-               [m](const void* p) {
-                 Json out = Json::array();
-                 for (double x : static_cast<const P*>(p)->*m) out.push_back(param_value::from_number(x));
-                 return out;
-               });
+  ParamTable& vector(const char* name, std::vector<double> P::*m, const char* unit, const char* doc,
+                     ParamCheck c = {}) {
+    return add(
+        name, ParamKind::Vector, unit, doc, c,
+        [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+          static_cast<P*>(p)->*m = param_value::to_vector(n, v, ck);
+        },
+        [m](const void* p) {
+          Json out = Json::array();
+          for (double x : static_cast<const P*>(p)->*m) out.push_back(param_value::from_number(x));
+          return out;
+        });
   }
   ParamTable& matrix(const char* name, Eigen::MatrixXd P::*m, const char* unit, const char* doc,
                      ParamCheck c = {}) {
-    return add(name, ParamKind::Matrix, unit, doc, c,
-               [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
-                 static_cast<P*>(p)->*m = param_value::to_matrix(n, v, ck);
-               },
-               [m](const void* p) { return param_value::from_matrix(static_cast<const P*>(p)->*m); });
+    return add(
+        name, ParamKind::Matrix, unit, doc, c,
+        [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
+          static_cast<P*>(p)->*m = param_value::to_matrix(n, v, ck);
+        },
+        [m](const void* p) { return param_value::from_matrix(static_cast<const P*>(p)->*m); });
   }
   // Marks the parameter added last as required (no usable default).
   ParamTable& required() {
@@ -148,8 +154,8 @@ class ParamTable {
 
  private:
   template <class Set, class Read>
-  ParamTable& add(const char* name, ParamKind kind, const char* unit, const char* doc,
-                  ParamCheck c, Set set, Read read) {
+  ParamTable& add(const char* name, ParamKind kind, const char* unit, const char* doc, ParamCheck c,
+                  Set set, Read read) {
     ParamSpec s;
     s.name = name;
     s.kind = kind;

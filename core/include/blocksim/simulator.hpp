@@ -30,8 +30,8 @@ struct SimOptions {
   // Logging: output_times if given, else every output_step, else at every internal step.
   double output_step = 0.0;
   std::vector<double> output_times;
-  bool log_steps = false;   // also log at every internal step
-  bool log_events = false;  // also log just before and after every event
+  bool log_steps = false;        // also log at every internal step
+  bool log_events = false;       // also log just before and after every event
   std::vector<std::string> log;  // "block.port" or "block" (all its outputs); empty: everything
   // Chattering guard: this many events in a row, each less than min_event_gap (relative to
   // max(1,|t|)) after the previous, stop the run.

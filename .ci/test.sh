@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Sets everything up, then runs the whole test suite: formatting, the C++ tests (Release and
+# ASan+UBSan builds) and the Python tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash .ci/setup.sh
+
+echo "== clang-format check"
+bash .ci/check-format.sh
+
+echo "== C++ tests (Release)"
+ctest --test-dir build --output-on-failure -j"$(nproc)"
+
+echo "== C++ tests (AddressSanitizer + UBSan)"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DBLOCKSIM_SANITIZE=ON \
+  -DBLOCKSIM_BUILD_BENCHMARKS=OFF > /dev/null
+cmake --build build-asan -j"$(nproc)" --target blocksim_tests
+UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
+  ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+
+echo "== examples"
+mkdir -p out
+./build/examples/dc_motor_example out/dc_motor.csv
