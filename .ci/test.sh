@@ -21,3 +21,6 @@ UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
 echo "== examples"
 mkdir -p out
 ./build/examples/dc_motor_example out/dc_motor.csv
+
+echo "== benchmark (informational, never an assertion)"
+./build/benchmarks/bench_dc_motor 21

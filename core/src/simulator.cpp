@@ -20,6 +20,13 @@ std::string fmt_time(double t) {
   return os.str();
 }
 
+// True when no value is NaN or infinite (x * 0 is NaN exactly for those; the loop vectorises).
+bool all_finite(const double* v, int n) {
+  double acc = 0.0;
+  for (int i = 0; i < n; ++i) acc += v[i] * 0.0;
+  return acc == 0.0;
+}
+
 // CVODE's counters plus the engine's event counters.
 SolverStats merge_stats(const SolverStats& events, const SolverStats& solver) {
   SolverStats s = solver;
@@ -66,6 +73,15 @@ class Run final : public OdeSystem {
     frame_.signals = signals_.data();
     frame_.work = work_.data();
     for (const auto& fb : m.blocks()) contexts_.emplace_back(&frame_, &fb.slots);
+    for (const OutputEval& e : m.schedule()) {
+      const FlatBlock& fb = m.blocks()[e.block];
+      eval_.push_back({fb.block.get(), &contexts_[e.block], e.port,
+                       signals_.data() + fb.slots.output_offsets[e.port],
+                       fb.block->outputs()[e.port].width, e.block});
+    }
+    for (int b : m.state_blocks())
+      derivs_.push_back({m.blocks()[b].block.get(), &contexts_[b],
+                         m.blocks()[b].slots.x_offset, b});
     for (std::size_t b = 0; b < m.blocks().size(); ++b) {
       const Block& blk = *m.blocks()[b].block;
       for (std::size_t s = 0; s < blk.sample_times().size(); ++s)
@@ -90,17 +106,15 @@ class Run final : public OdeSystem {
       dx[0] = 0.0;
       return 0;
     }
-    for (int b : model_.state_blocks()) {
-      const FlatBlock& fb = model_.blocks()[b];
-      double* d = dx + fb.slots.x_offset;
-      fb.block->calc_derivatives(contexts_[b], d);
-      for (int i = 0, n = fb.block->num_states(); i < n; ++i)
-        if (!std::isfinite(d[i])) {
-          note_nonfinite(b, "derivative of state " + std::to_string(i), t);
+    for (const DerivStep& d : derivs_) d.block->calc_derivatives(*d.ctx, dx + d.offset);
+    if (all_finite(dx, model_.num_states())) return 0;
+    for (const DerivStep& d : derivs_)
+      for (int i = 0, n = d.block->num_states(); i < n; ++i)
+        if (!std::isfinite(dx[d.offset + i])) {
+          note_nonfinite(d.flat, "derivative of state " + std::to_string(i), t);
           return 1;
         }
-    }
-    return 0;
+    return 1;
   }
 
   int roots(double t, const double* x, double* g) override {
@@ -119,6 +133,21 @@ class Run final : public OdeSystem {
     int sample;
     long k;  // index of the next hit
   };
+  // The schedule with every pointer resolved, so the RHS does no look-ups.
+  struct EvalStep {
+    const Block* block;
+    const Context* ctx;
+    int port;
+    double* y;
+    int width;
+    int flat;  // index in the model, for messages
+  };
+  struct DerivStep {
+    const Block* block;
+    const Context* ctx;
+    int offset;
+    int flat;
+  };
   struct Logged {
     int offset;
     int width;
@@ -132,21 +161,18 @@ class Run final : public OdeSystem {
   // Evaluates every output in schedule order. `strict`: a non-finite value is an error now;
   // otherwise it is noted and reported as recoverable (CVODE retries with a smaller step).
   bool eval_outputs(bool strict) {
-    const auto& blocks = model_.blocks();
-    for (const OutputEval& e : model_.schedule()) {
-      const FlatBlock& fb = blocks[e.block];
-      double* y = signals_.data() + fb.slots.output_offsets[e.port];
-      fb.block->calc_output(contexts_[e.block], e.port, y);
-      for (int k = 0, w = fb.block->outputs()[e.port].width; k < w; ++k)
-        if (!std::isfinite(y[k])) {
-          if (strict) nonfinite_.clear();
-          note_nonfinite(e.block, "output \"" + fb.block->outputs()[e.port].name + "\"", frame_.t);
-          if (strict) throw_nonfinite();
-          return false;
-        }
-    }
-    return true;
+    for (const EvalStep& e : eval_) e.block->calc_output(*e.ctx, e.port, e.y);
+    if (all_finite(signals_.data(), model_.signal_size())) return true;
+    for (const EvalStep& e : eval_)  // the first in evaluation order is the origin
+      if (!all_finite(e.y, e.width)) {
+        if (strict) nonfinite_.clear();
+        note_nonfinite(e.flat, "output \"" + e.block->outputs()[e.port].name + "\"", frame_.t);
+        break;
+      }
+    if (strict) throw_nonfinite();
+    return false;
   }
+
 
   // Keeps the first non-finite value since the last accepted step: the root cause, not the
   // states CVODE's retries may have spoiled after it.
@@ -385,6 +411,8 @@ class Run final : public OdeSystem {
   std::vector<std::unique_ptr<Work>> owned_work_;
   std::vector<Work*> work_;
   std::vector<Context> contexts_;
+  std::vector<EvalStep> eval_;
+  std::vector<DerivStep> derivs_;
   std::vector<SampleClock> samples_;
   std::vector<int> event_blocks_;
   std::vector<std::pair<int, int>> zc_owner_;
