@@ -402,6 +402,21 @@ class Run final : public OdeSystem {
                       t_new);
   }
 
+  void init_block(int b, std::vector<char>& done) {
+    if (done[b]) return;
+    done[b] = 1;
+    const FlatBlock& fb = model_.blocks()[b];
+    EventContext ec(&frame_, &fb.slots, &changed_);
+    fb.block->initialize(ec);
+    if (fb.block->num_discrete_states() > 0 || fb.block->num_states() > 0) eval_outputs(false);
+    nonfinite_.clear();
+  }
+
+  void run_step_hooks() {
+    for (int b : model_.hook_blocks())
+      model_.blocks()[b].block->on_step_accepted(contexts_[b], *work_[b]);
+  }
+
   void loop();
 
   const Model& model_;
@@ -436,16 +451,20 @@ class Run final : public OdeSystem {
 void Run::loop() {
   const double t0 = opt_.t_start;
   set_frame(t0, x_.data());
-  for (std::size_t b = 0; b < model_.blocks().size(); ++b) {
-    EventContext ec(&frame_, &model_.blocks()[b].slots, &changed_);
-    model_.blocks()[b].block->initialize(ec);
-  }
+  // Initialise in evaluation order with the inputs available, re-evaluating after blocks with
+  // discrete states (modes), so that e.g. a Saturation starts in the mode its input implies.
+  eval_outputs(false);
+  nonfinite_.clear();
+  std::vector<char> done(model_.blocks().size(), 0);
+  for (const EvalStep& e : eval_) init_block(e.flat, done);
+  for (std::size_t b = 0; b < model_.blocks().size(); ++b) init_block(static_cast<int>(b), done);
   for (auto& c : samples_) {  // first hit at or after t0
     const SampleTime& s = model_.blocks()[c.block].block->sample_times()[c.sample];
     c.k = std::max(0L, static_cast<long>(std::ceil((t0 - s.offset) / s.period - 1e-9)));
   }
   eval_outputs(true);
   handle_time_events(t0);
+  run_step_hooks();
   log_now(t0);
 
   IntegratorSettings is;
@@ -493,8 +512,7 @@ void Run::loop() {
     std::copy(integ_->state(), integ_->state() + x_.size(), x_.begin());
     set_frame(t_new, x_.data());
     eval_outputs(true);
-    for (int b : model_.hook_blocks())
-      model_.blocks()[b].block->on_step_accepted(contexts_[b], *work_[b]);
+    run_step_hooks();
 
     changed_ = false;
     bool event = false;
@@ -510,6 +528,7 @@ void Run::loop() {
       stalled_ = 0;
       guard_chattering(t_new);
       if (opt_.log_events) record(t_new);
+      run_step_hooks();  // hooks see the post-event values too: a jump is two points at t_new
       if (t_new < t_end) integ_->reinit(t_new, x_.data());
     } else {
       guard_stall(t_new, steps - steps_);

@@ -92,9 +92,12 @@ class Block {
   virtual void on_time_event(EventContext& ctx) const;
   // Called at each hit of sample_times()[sample]: update discrete states from the inputs.
   virtual void on_sample_hit(int sample, EventContext& ctx) const;
-  // Called once at the start time, before the first output is computed.
+  // Called once at the start time, in evaluation order, with the inputs computed from the
+  // initial states: set modes and discrete states that depend on them.
   virtual void initialize(EventContext& ctx) const;
-  // Called after every accepted solver step (only when the block asked for it).
+  // Called at the start, after every accepted solver step and again after every event (so a
+  // jump appears as two calls at the same time), only when the block asked for it. It may change
+  // its Work only. next_time_event() must depend on time, discrete states and Work only.
   virtual void on_step_accepted(const Context& ctx, Work& work) const;
   // Per-run storage; nullptr when the block needs none.
   virtual std::unique_ptr<Work> make_work() const;
