@@ -80,15 +80,13 @@ class Run final : public OdeSystem {
                        fb.block->outputs()[e.port].width, e.block});
     }
     for (int b : m.state_blocks())
-      derivs_.push_back({m.blocks()[b].block.get(), &contexts_[b],
-                         m.blocks()[b].slots.x_offset, b});
+      derivs_.push_back(
+          {m.blocks()[b].block.get(), &contexts_[b], m.blocks()[b].slots.x_offset, b});
     for (std::size_t b = 0; b < m.blocks().size(); ++b) {
       const Block& blk = *m.blocks()[b].block;
       for (std::size_t s = 0; s < blk.sample_times().size(); ++s)
         samples_.push_back({static_cast<int>(b), static_cast<int>(s), 0});
-      if (blk.num_discrete_states() > 0 || !blk.zero_crossings().empty() ||
-          !blk.sample_times().empty())
-        event_blocks_.push_back(static_cast<int>(b));
+      event_blocks_.push_back(static_cast<int>(b));  // any block may have time events
       for (std::size_t z = 0; z < blk.zero_crossings().size(); ++z)
         zc_owner_.push_back({static_cast<int>(b), static_cast<int>(z)});
     }
@@ -172,7 +170,6 @@ class Run final : public OdeSystem {
     if (strict) throw_nonfinite();
     return false;
   }
-
 
   // Keeps the first non-finite value since the last accepted step: the root cause, not the
   // states CVODE's retries may have spoiled after it.

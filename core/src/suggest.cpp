@@ -28,6 +28,9 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 std::string closest_match(const std::string& name, const std::vector<std::string>& candidates) {
   std::string best;
   std::size_t best_d = std::max<std::size_t>(2, name.size() / 3) + 1;
+  if (name.size() >= 3)  // a prefix ("clamp" for "clamping") is plainly meant
+    for (const auto& c : candidates)
+      if (c.size() > name.size() && c.compare(0, name.size(), name) == 0) return c;
   for (const auto& c : candidates) {
     const std::size_t d = edit_distance(name, c);
     if (d < best_d) {

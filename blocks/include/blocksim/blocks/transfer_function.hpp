@@ -1,0 +1,50 @@
+// TransferFunction: Y(s)/U(s) = (b_0 s^m + ... + b_m) / (a_0 s^n + ... + a_n), m <= n.
+//
+// Realised as the controllable canonical form, then balanced by a diagonal similarity
+// transform (LinearSystem::balance) so that badly scaled coefficients do not defeat the
+// solver's absolute tolerance. y feeds through from u only when m = n, so strictly proper
+// transfer functions break algebraic loops.
+//
+// Optional output dy = dy/dt, exact where the relative degree n - m >= 1:
+//   dy = C (A x + B u)   (feeds through from u only when n - m = 1).
+//
+// | ports   | inputs: u; outputs: y, dy (when output_derivative)                 |
+// | params  | num = [1], den = [1, 1] (descending powers), output_derivative=false |
+// | states  | continuous: n (the degree of den), zero initial state              |
+#pragma once
+
+#include <Eigen/Dense>
+#include <vector>
+
+#include "blocksim/block.hpp"
+#include "blocksim/blocks/linear_system.hpp"
+#include "blocksim/params.hpp"
+
+namespace blocksim {
+
+class TransferFunction : public Block {
+ public:
+  static constexpr const char* kType = "TransferFunction";
+  static constexpr const char* kDoc = "SISO transfer function num(s)/den(s), proper.";
+  struct Params {
+    std::vector<double> num{1.0};
+    std::vector<double> den{1.0, 1.0};
+    bool output_derivative = false;
+  };
+  static const ParamTable<Params>& param_table();
+  explicit TransferFunction(const Params& p);
+  void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_derivatives(const Context& ctx, double* dx) const override;
+
+  const LinearSystem& realization() const { return sys_; }
+
+ private:
+  LinearSystem sys_;
+  Eigen::RowVectorXd ca_;  // C A, for dy
+  double cb_ = 0.0;        // C B
+};
+
+// Controllable canonical realisation of num/den (normalised by den[0]); throws ParamError.
+LinearSystem realize_transfer_function(std::vector<double> num, const std::vector<double>& den);
+
+}  // namespace blocksim

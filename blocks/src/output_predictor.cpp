@@ -1,0 +1,87 @@
+#include "blocksim/blocks/output_predictor.hpp"
+
+#include "blocksim/blocks/delay_line.hpp"
+
+namespace blocksim {
+namespace {
+
+enum Input { kY = 0, kU = 1, kYDot = 2 };
+
+struct PredictorWork : Work {
+  DelayLine line{2};  // y_m, y_m' with exact slopes y_m', y_m''
+  double t0 = 0.0;
+};
+
+}  // namespace
+
+const ParamTable<OutputPredictor::Params>& OutputPredictor::param_table() {
+  static const auto t =
+      ParamTable<Params>()
+          .number("wn", &Params::wn, "rad/s", "natural frequency of the model", check::positive())
+          .number("zeta", &Params::zeta, "", "damping ratio of the model", check::nonnegative())
+          .number("k", &Params::k, "", "static gain of the model")
+          .number("delay", &Params::delay, "s", "input delay to predict over",
+                  check::nonnegative());
+  return t;
+}
+
+OutputPredictor::OutputPredictor(const Params& p) : p_(p) {
+  add_input("y");
+  add_input("u");
+  add_input("y_dot", 1, true);
+  add_output("y_pred", 1, Feedthrough::inputs({kY}));
+  add_output("yd_pred", 1, Feedthrough::inputs({kYDot}));
+  add_states({0.0, 0.0});
+  if (p.delay > 0) {
+    request_step_hook();
+    limit_step(p.delay);
+  }
+}
+
+std::unique_ptr<Work> OutputPredictor::make_work() const {
+  return std::make_unique<PredictorWork>();
+}
+
+void OutputPredictor::delayed_model(const Context& ctx, double* m) const {
+  const auto& w = ctx.work<PredictorWork>();
+  const double tq = ctx.time() - p_.delay;
+  if (p_.delay == 0) {
+    m[0] = ctx.x()[0];
+    m[1] = ctx.x()[1];
+  } else if (w.line.empty() || tq <= w.t0) {
+    m[0] = m[1] = 0.0;  // the model is at rest before the start
+  } else {
+    w.line.value(tq, true, m);
+  }
+}
+
+void OutputPredictor::calc_output(const Context& ctx, int port, double* y) const {
+  double m[2];
+  delayed_model(ctx, m);
+  const double* x = ctx.x();
+  if (port == 0) {
+    y[0] = ctx.in(kY) + x[0] - m[0];
+  } else {
+    y[0] = ctx.connected(kYDot) ? ctx.in(kYDot) + x[1] - m[1] : x[1];
+  }
+}
+
+void OutputPredictor::calc_derivatives(const Context& ctx, double* dx) const {
+  const double* x = ctx.x();
+  dx[0] = x[1];
+  dx[1] = p_.wn * p_.wn * (p_.k * ctx.in(kU)-x[0]) - 2 * p_.zeta * p_.wn * x[1];
+}
+
+void OutputPredictor::on_step_accepted(const Context& ctx, Work& work) const {
+  auto& w = static_cast<PredictorWork&>(work);
+  const double t = ctx.time();
+  if (!w.line.empty() && t == w.line.back_time()) return;  // after an event: states are continuous
+  if (w.line.empty()) w.t0 = t;
+  const double* x = ctx.x();
+  const double slope[2] = {x[1],
+                           p_.wn * p_.wn * (p_.k * ctx.in(kU)-x[0]) - 2 * p_.zeta * p_.wn * x[1]};
+  w.line.push(t, x, slope);
+  w.line.prune(t - p_.delay);
+}
+
+}  // namespace blocksim

@@ -1,0 +1,79 @@
+#include "blocksim/blocks/transfer_function.hpp"
+
+#include <cmath>
+
+namespace blocksim {
+
+LinearSystem realize_transfer_function(std::vector<double> num, const std::vector<double>& den) {
+  if (den.empty()) throw ParamError("den", "must have at least one coefficient");
+  if (den[0] == 0.0)
+    throw ParamError("den", "leading coefficient is zero",
+                     "write den in descending powers of s without leading zeros");
+  while (num.size() > 1 && num[0] == 0.0) num.erase(num.begin());
+  if (num.empty()) throw ParamError("num", "must have at least one coefficient");
+  const int n = static_cast<int>(den.size()) - 1;
+  const int m = static_cast<int>(num.size()) - 1;
+  if (m > n)
+    throw ParamError("num",
+                     "improper transfer function: degree of num (" + std::to_string(m) +
+                         ") exceeds degree of den (" + std::to_string(n) + ")",
+                     "add poles, e.g. a fast filter 1/(tau s + 1)");
+  // Normalise: a_i = den_i / den_0, b padded to n + 1 coefficients.
+  std::vector<double> a(n + 1), b(n + 1, 0.0);
+  for (int i = 0; i <= n; ++i) a[i] = den[i] / den[0];
+  for (int i = 0; i <= m; ++i) b[n - m + i] = num[i] / den[0];
+  LinearSystem s;
+  s.A = Eigen::MatrixXd::Zero(n, n);
+  s.B = Eigen::MatrixXd::Zero(n, 1);
+  s.C = Eigen::MatrixXd::Zero(1, n);
+  s.D = Eigen::MatrixXd::Constant(1, 1, b[0]);
+  // x_i ~ s^i X(s):  x_i' = x_{i+1},  x_{n-1}' = u - sum_k a_{n-k} x_k
+  for (int i = 0; i + 1 < n; ++i) s.A(i, i + 1) = 1.0;
+  for (int k = 0; k < n; ++k) {
+    s.A(n - 1, k) = -a[n - k];
+    s.C(0, k) = b[n - k] - a[n - k] * b[0];
+  }
+  if (n > 0) s.B(n - 1, 0) = 1.0;
+  return s;
+}
+
+const ParamTable<TransferFunction::Params>& TransferFunction::param_table() {
+  static const auto t =
+      ParamTable<Params>()
+          .vector("num", &Params::num, "", "numerator coefficients, descending powers of s")
+          .vector("den", &Params::den, "", "denominator coefficients, descending powers of s")
+          .boolean("output_derivative", &Params::output_derivative,
+                   "add output dy = dy/dt (needs deg num < deg den)");
+  return t;
+}
+
+TransferFunction::TransferFunction(const Params& p)
+    : sys_(realize_transfer_function(p.num, p.den)) {
+  sys_.balance();
+  add_input("u");
+  add_output("y", 1, sys_.has_feedthrough() ? Feedthrough::all() : Feedthrough::none());
+  if (p.output_derivative) {
+    if (sys_.has_feedthrough() || sys_.states() == 0)
+      throw ParamError("output_derivative",
+                       "needs a strictly proper transfer function (deg num < deg den)",
+                       "dy/dt of a biproper transfer function would need du/dt");
+    ca_ = sys_.C * sys_.A;
+    cb_ = (sys_.C * sys_.B)(0, 0);
+    add_output("dy", 1, cb_ != 0.0 ? Feedthrough::all() : Feedthrough::none());
+  }
+  add_states(std::vector<double>(sys_.states(), 0.0));
+}
+
+void TransferFunction::calc_output(const Context& ctx, int port, double* y) const {
+  if (port == 0) {
+    sys_.output(ctx.x(), ctx.input(0), y);
+    return;
+  }
+  y[0] = ca_.dot(Eigen::Map<const Eigen::VectorXd>(ctx.x(), sys_.states())) + cb_ * ctx.in(0);
+}
+
+void TransferFunction::calc_derivatives(const Context& ctx, double* dx) const {
+  sys_.derivatives(ctx.x(), ctx.input(0), dx);
+}
+
+}  // namespace blocksim
