@@ -12,10 +12,13 @@ endif()
 option(BLOCKSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BLOCKSIM_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(BLOCKSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(BLOCKSIM_BUILD_PYTHON "Build the Python module blocksim._core (set by pip install .)" OFF)
 
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(muparser REQUIRED)
+find_package(CLI11 REQUIRED)
 
 # Warnings as errors on our own targets only.
 add_library(blocksim_warnings INTERFACE)
@@ -28,6 +31,9 @@ endif()
 add_subdirectory(core)
 add_subdirectory(blocks)
 add_subdirectory(examples)
+if(BLOCKSIM_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(BLOCKSIM_BUILD_TESTS)
   enable_testing()

@@ -20,6 +20,15 @@ if [ -n "$missing" ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing
 fi
 
+echo "== Python virtual environment (.venv)"
+if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
+stamp=.venv/.requirements-installed
+if [ ! -f "$stamp" ] || ! cmp -s python/requirements-dev.txt "$stamp"; then
+  .venv/bin/python -m pip install -q --upgrade pip
+  .venv/bin/python -m pip install -q -r python/requirements-dev.txt
+  cp python/requirements-dev.txt "$stamp"
+fi
+
 echo "== building blocksim (build/)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build-configure.log 2>&1 || { cat build-configure.log; exit 1; }
 rm -f build-configure.log

@@ -18,6 +18,9 @@ cmake --build build-asan -j"$(nproc)" --target blocksim_tests
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
 
+echo "== Python tests"
+.venv/bin/python -m pytest -q tests/python
+
 echo "== examples"
 mkdir -p out
 ./build/examples/dc_motor_example out/dc_motor.csv

@@ -11,6 +11,10 @@ add_library(blocksim SHARED
   src/cvode_integrator.cpp
   src/simulator.cpp
   src/result.cpp
+  src/expressions.cpp
+  src/diagram_loader.cpp
+  src/diagram_saver.cpp
+  src/describe.cpp
 )
 add_library(blocksim::blocksim ALIAS blocksim)
 target_include_directories(blocksim PUBLIC
@@ -20,5 +24,9 @@ target_include_directories(blocksim PUBLIC
 target_link_libraries(blocksim
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-          blocksim_warnings)
+          muparser::muparser blocksim_warnings)
 set_target_properties(blocksim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+add_executable(blocksim_cli cli/main.cpp)
+set_target_properties(blocksim_cli PROPERTIES OUTPUT_NAME blocksim)
+target_link_libraries(blocksim_cli PRIVATE blocksim CLI11::CLI11 blocksim_warnings)

@@ -6,6 +6,7 @@
 #include <ostream>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/params.hpp"
 #include "suggest.hpp"
 
 namespace blocksim {
@@ -74,6 +75,47 @@ void Result::write_csv(std::ostream& os) const {
       }
     os << '\n';
   }
+}
+
+void Result::write_json(std::ostream& os) const {
+  Json sig = Json::object();
+  for (const auto& s : series) {
+    Json col = Json::array();
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (s.width == 1) {
+        col.push_back(s.data[i]);
+      } else {
+        col.push_back(
+            std::vector<double>(s.data.begin() + i * s.width, s.data.begin() + (i + 1) * s.width));
+      }
+    }
+    sig[s.name] = std::move(col);
+  }
+  Json ev = Json::array();
+  for (const auto& e : events) ev.push_back({{"t", e.t}, {"block", e.block}, {"what", e.what}});
+  const Json st = {{"steps", stats.steps},
+                   {"rhs_evals", stats.rhs_evals},
+                   {"jac_evals", stats.jac_evals},
+                   {"root_evals", stats.root_evals},
+                   {"error_test_failures", stats.error_test_failures},
+                   {"nonlinear_iterations", stats.nonlinear_iterations},
+                   {"nonlinear_failures", stats.nonlinear_failures},
+                   {"zero_crossings", stats.zero_crossings},
+                   {"time_events", stats.time_events},
+                   {"sample_hits", stats.sample_hits},
+                   {"reinits", stats.reinits}};
+  Json out = {{"t", t}, {"signals", sig}, {"events", ev}, {"stats", st}, {"ok", ok}};
+  if (!ok) out["error"] = error;
+  os << out.dump() << "\n";
+}
+
+void Result::write(const std::string& path) const {
+  const bool json = path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
+  if (!json) return write_csv(path);
+  std::ofstream f(path);
+  if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");
+  write_json(f);
+  if (!f) throw Error(path + ": write failed");
 }
 
 void Result::write_csv(const std::string& path) const {

@@ -483,6 +483,13 @@ void Run::loop() {
   // otherwise CVODE's normal mode, which interpolates to each output time itself.
   const bool one_step = every_step_ || !model_.hook_blocks().empty();
   while (t < t_end) {
+    if (due(next_event_time(), t)) {  // scheduled "now" by a handler of another event
+      changed_ = false;
+      handle_time_events(t);
+      guard_chattering(t);
+      run_step_hooks();
+      integ_->reinit(t, x_.data());
+    }
     const double t_stop = std::min(t_end, next_event_time());
     if (!(t_stop > t))
       throw SolverError("internal: an event at t = " + fmt_time(t_stop) + " was not handled", "",
@@ -533,6 +540,7 @@ void Run::loop() {
     steps_ = steps;
     log_now(t_new);
     t = t_new;
+    if (opt_.progress) opt_.progress(t);
   }
 }
 

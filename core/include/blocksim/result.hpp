@@ -53,6 +53,11 @@ class Result {
   // CSV: header "t,block.port[,block.port[1],...]", one row per time, full precision.
   void write_csv(std::ostream& os) const;
   void write_csv(const std::string& path) const;  // throws Error when the file can't be written
+  // JSON: {"t": [...], "signals": {"name": [...] (width 1) or [[...], ...]}, "events": [...],
+  // "stats": {...}, "ok": bool, "error": "..."}.
+  void write_json(std::ostream& os) const;
+  // By extension: ".json" writes JSON, anything else CSV.
+  void write(const std::string& path) const;
 };
 
 }  // namespace blocksim

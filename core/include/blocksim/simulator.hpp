@@ -6,6 +6,7 @@
 // at every internal step). A failing run throws SolverError carrying the partial result.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ struct SimOptions {
   // max(1,|t|)) after the previous, stop the run.
   int max_consecutive_events = 1000;
   double min_event_gap = 1e-10;
+  // Called after every solver return with the current time (e.g. for a progress bar).
+  std::function<void(double)> progress;
 };
 
 // Runs `model`. Throws ParamError for bad options, SolverError (with the partial result) when

@@ -1,0 +1,150 @@
+// The blocksim command-line tool.
+//   blocksim run FILE [--set NAME=VALUE]... [--t-end T] [--out results.csv|.json] [--log SIG]...
+//   blocksim validate FILE...
+//   blocksim describe [TYPE] [--markdown] [--json-schema]
+//   blocksim graph FILE
+// Exit codes: 0 ok, 1 simulation failure (partial results still written), 2 invalid input.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+
+#include "blocksim/describe.hpp"
+#include "blocksim/diagram_file.hpp"
+#include "blocksim/errors.hpp"
+#include "blocksim/simulator.hpp"
+
+namespace {
+
+using namespace blocksim;
+
+constexpr int kOk = 0, kSimulationFailed = 1, kInvalidInput = 2;
+
+std::vector<Override> parse_overrides(const std::vector<std::string>& sets) {
+  std::vector<Override> out;
+  for (const auto& s : sets) out.push_back(parse_override(s));
+  return out;
+}
+
+// A one-line progress bar on stderr, only when it is a terminal, at most 10 updates a second.
+std::function<void(double)> progress_bar(double t0, double t1) {
+  if (!isatty(STDERR_FILENO)) return nullptr;
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
+  return [=](double t) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - *last < std::chrono::milliseconds(100) && t < t1) return;
+    *last = now;
+    const double f = (t - t0) / (t1 - t0);
+    const int n = static_cast<int>(30 * f);
+    std::fprintf(stderr, "\r[%-30s] %5.1f%%  t = %g", std::string(n, '#').c_str(), 100 * f, t);
+    if (t >= t1) std::fprintf(stderr, "\n");
+  };
+}
+
+int run(const std::string& file, const std::vector<std::string>& sets, double t_end,
+        const std::string& out, const std::vector<std::string>& log, bool quiet) {
+  DiagramFile df = load_diagram_file(file, parse_overrides(sets));
+  if (t_end > 0) df.options.t_end = t_end;
+  if (!log.empty()) df.options.log = log;
+  if (!quiet) df.options.progress = progress_bar(df.options.t_start, df.options.t_end);
+  try {
+    const Result r = simulate(df.diagram, df.options);
+    if (!out.empty()) r.write(out);
+    if (!quiet)
+      std::fprintf(
+          stderr, "%s: t = [%g, %g], %zu samples, %ld steps, %ld RHS evaluations, %ld events%s%s\n",
+          file.c_str(), df.options.t_start, df.options.t_end, r.t.size(), r.stats.steps,
+          r.stats.rhs_evals, r.stats.zero_crossings + r.stats.time_events,
+          out.empty() ? "" : ", wrote ", out.c_str());
+    return kOk;
+  } catch (const SolverError& e) {
+    std::fprintf(stderr, "\nsimulation failed: %s\n", e.what());
+    if (!out.empty() && e.partial_result()) {
+      e.partial_result()->write(out);
+      std::fprintf(stderr, "wrote the %zu samples logged before the failure to %s\n",
+                   e.partial_result()->t.size(), out.c_str());
+    }
+    return kSimulationFailed;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"blocksim: block-diagram simulation with SUNDIALS CVODE"};
+  app.require_subcommand(1);
+
+  std::string file, out;
+  std::vector<std::string> sets, log, files;
+  double t_end = 0;
+  bool quiet = false;
+  auto* run_cmd = app.add_subcommand("run", "simulate a diagram file");
+  run_cmd->add_option("file", file, "diagram (.json)")->required();
+  run_cmd->add_option("--set", sets,
+                      "override: NAME=VALUE (diagram parameter) or BLOCK.PARAM=VALUE");
+  run_cmd->add_option("--t-end", t_end, "final time (overrides the diagram's)");
+  run_cmd->add_option("--out", out, "write results: .csv or .json");
+  run_cmd->add_option("--log", log, "signals to log (\"block.port\" or \"block\")");
+  run_cmd->add_flag("-q,--quiet", quiet, "no progress or summary");
+
+  auto* validate_cmd = app.add_subcommand("validate", "check diagram files without running them");
+  validate_cmd->add_option("files", files, "diagrams (.json)")->required();
+
+  std::string type;
+  bool markdown = false, schema = false;
+  auto* describe_cmd = app.add_subcommand("describe", "document block types");
+  describe_cmd->add_option("type", type, "a block type (default: list all)");
+  describe_cmd->add_flag("--markdown", markdown, "the full reference in Markdown (docs/blocks.md)");
+  describe_cmd->add_flag("--json-schema", schema, "the JSON Schema of diagram files");
+
+  auto* graph_cmd = app.add_subcommand("graph", "print a diagram as Graphviz DOT");
+  graph_cmd->add_option("file", file, "diagram (.json)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kInvalidInput;
+  }
+
+  try {
+    if (*run_cmd) return run(file, sets, t_end, out, log, quiet);
+    if (*validate_cmd) {
+      int status = kOk;
+      for (const auto& f : files) {
+        try {
+          load_diagram_file(f);
+          std::printf("%s: ok\n", f.c_str());
+        } catch (const Error& e) {
+          std::fprintf(stderr, "%s\n", e.what());
+          status = kInvalidInput;
+        }
+      }
+      return status;
+    }
+    if (*describe_cmd) {
+      if (schema)
+        std::cout << diagram_json_schema(default_registry()).dump(2) << "\n";
+      else if (markdown)
+        std::cout << describe_markdown(default_registry());
+      else if (!type.empty())
+        std::cout << describe_text(default_registry(), type);
+      else
+        std::cout << describe_list(default_registry());
+      return kOk;
+    }
+    if (*graph_cmd) {
+      std::cout << diagram_to_dot(load_diagram_file(file).diagram);
+      return kOk;
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kInvalidInput;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kInvalidInput;
+  }
+  return kOk;
+}

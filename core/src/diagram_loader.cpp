@@ -1,0 +1,618 @@
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "blocksim/diagram_file.hpp"
+#include "blocksim/model.hpp"
+#include "expressions.hpp"
+#include "suggest.hpp"
+
+namespace blocksim {
+namespace {
+
+constexpr int kMaxNesting = 32;
+constexpr std::size_t kMaxFileBytes = 64u << 20;
+
+std::string kind_of(const Json& v) {
+  if (v.is_object()) return "an object";
+  if (v.is_array()) return "an array";
+  if (v.is_string()) return "a string";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_number()) return "a number";
+  return "null";
+}
+
+std::string dir_of(const std::string& path) {
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? "." : path.substr(0, slash);
+}
+
+std::string join_path(const std::string& dir, const std::string& file) {
+  if (!file.empty() && file[0] == '/') return file;
+  return dir == "." ? file : dir + "/" + file;
+}
+
+// line:column of a byte offset.
+std::string line_col(const std::string& text, std::size_t byte) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return std::to_string(line) + ":" + std::to_string(col);
+}
+
+// Loads one document (a file or an inline subsystem) into a Diagram, collecting every problem.
+class Loader {
+ public:
+  Loader(const Registry& registry, std::vector<std::string>& problems)
+      : registry_(registry), problems_(problems) {}
+
+  // Parses a file; returns false (with a problem recorded) when it cannot be read or parsed.
+  bool read(const std::string& path, const std::string& where, Json& doc) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) {
+      problem_at(where, "cannot open \"" + path + "\"",
+                 "check the path (relative paths start at the including file)");
+      return false;
+    }
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    const std::string text = ss.str();
+    if (text.size() > kMaxFileBytes) {
+      problem_at(path, "file larger than 64 MiB", "");
+      return false;
+    }
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+      problem_at(path, "the file is empty",
+                 "a diagram is a JSON object, see docs/diagram-format.md");
+      return false;
+    }
+    try {
+      doc = Json::parse(text);
+    } catch (const Json::parse_error& e) {
+      // "[json.exception.parse_error.101] parse error at line 2, column 9: syntax error while
+      // parsing object - ..." -> "syntax error while parsing object - ..."
+      std::string msg = e.what();
+      const auto colon = msg.find(": ", msg.find("parse error"));
+      if (colon != std::string::npos) msg = msg.substr(colon + 2);
+      problem_at(path + ":" + line_col(text, e.byte == 0 ? 0 : e.byte - 1), msg, "");
+      return false;
+    }
+    return true;
+  }
+
+  // Builds `doc` into `out`. `file` names the document in messages; `params` are the values
+  // visible to it (the enclosing scope for inline subsystems); `overrides` replace entries of
+  // its own parameter table.
+  void build(const Json& doc, const std::string& file, const std::string& prefix,
+             const std::string& base_dir, ParameterTable params, const Json& overrides,
+             std::vector<std::string> stack, DiagramFile& out, int depth) {
+    file_ = file;
+    prefix_ = prefix;
+    if (!doc.is_object()) {
+      problem("", "a diagram must be a JSON object, got " + kind_of(doc), "");
+      return;
+    }
+    static const std::vector<std::string> keys = {
+        "version", "description", "parameters", "blocks",   "connections",
+        "log",     "simulation",  "plugins",    "metadata", "$schema"};
+    for (auto it = doc.begin(); it != doc.end(); ++it)
+      if (std::find(keys.begin(), keys.end(), it.key()) == keys.end())
+        problem("/" + it.key(), "unknown key \"" + it.key().substr(0, 60) + "\"",
+                suggestion_hint(it.key(), keys));
+    if (!doc.contains("version")) {
+      problem("", "missing \"version\"", "add \"version\": 1 (the diagram format version)");
+    } else if (doc["version"] != kDiagramFormatVersion) {
+      problem("/version", "unsupported format version " + doc["version"].dump().substr(0, 20),
+              "this blocksim reads version " + std::to_string(kDiagramFormatVersion));
+    }
+    if (doc.contains("description")) {
+      if (doc["description"].is_string())
+        out.description = doc["description"];
+      else
+        problem("/description", "must be a string", "");
+    }
+    if (doc.contains("metadata")) out.metadata = doc["metadata"];
+
+    // Parameters: own table, then overrides (masked-subsystem values or --set).
+    if (doc.contains("parameters")) {
+      const Json& table = doc["parameters"];
+      if (!table.is_object()) {
+        problem("/parameters", "must be an object of name: value", "");
+      } else {
+        for (auto it = table.begin(); it != table.end(); ++it) {
+          if (!is_valid_block_name(it.key()))
+            problem("/parameters/" + it.key(),
+                    "invalid parameter name \"" + it.key().substr(0, 60) + "\"",
+                    "use letters, digits and '_'");
+          else
+            params.define(it.key(), it.value());
+        }
+      }
+    }
+    for (auto it = overrides.begin(); it != overrides.end(); ++it) {
+      if (!doc.contains("parameters") || !doc["parameters"].is_object() ||
+          !doc["parameters"].contains(it.key())) {
+        std::vector<std::string> own;
+        if (doc.contains("parameters") && doc["parameters"].is_object())
+          for (auto p = doc["parameters"].begin(); p != doc["parameters"].end(); ++p)
+            own.push_back(p.key());
+        problem("", "no parameter \"" + it.key() + "\" to set", suggestion_hint(it.key(), own));
+        continue;
+      }
+      params.define(it.key(), it.value());
+    }
+    if (doc.contains("parameters") && doc["parameters"].is_object())
+      for (auto it = doc["parameters"].begin(); it != doc["parameters"].end(); ++it) {
+        try {
+          out.parameters[it.key()] = params.value(it.key());
+        } catch (const Error& e) {
+          problem("/parameters/" + it.key(), e.detail(), e.hint());
+        }
+      }
+
+    if (doc.contains("plugins")) {
+      const Json& pl = doc["plugins"];
+      if (!pl.is_array()) {
+        problem("/plugins", "must be an array of library paths", "");
+      } else {
+        for (std::size_t i = 0; i < pl.size(); ++i) {
+          if (!pl[i].is_string())
+            problem("/plugins/" + std::to_string(i), "must be a path string", "");
+          else
+            out.plugins.push_back(join_path(base_dir, pl[i]));
+        }
+      }
+    }
+
+    std::set<std::string> failed;  // blocks that could not be created: skip their connections
+    if (!doc.contains("blocks")) {
+      problem("", "missing \"blocks\"", "a diagram lists its blocks in \"blocks\": [...]");
+    } else if (!doc["blocks"].is_array()) {
+      problem("/blocks", "must be an array, got " + kind_of(doc["blocks"]), "");
+    } else {
+      const Json& blocks = doc["blocks"];
+      for (std::size_t i = 0; i < blocks.size(); ++i)
+        add_block(blocks[i], "/blocks/" + std::to_string(i), base_dir, params, stack, out, depth,
+                  failed);
+    }
+    if (doc.contains("connections")) {
+      const Json& cs = doc["connections"];
+      if (!cs.is_array()) {
+        problem("/connections", "must be an array, got " + kind_of(cs), "");
+      } else {
+        for (std::size_t k = 0; k < cs.size(); ++k)
+          add_connection(cs[k], "/connections/" + std::to_string(k), out.diagram, failed);
+      }
+    }
+    if (doc.contains("simulation")) read_simulation(doc["simulation"], params, out.options);
+    if (doc.contains("log")) {
+      const Json& log = doc["log"];
+      if (!log.is_array()) {
+        problem("/log", "must be an array of \"block.port\" names", "");
+      } else {
+        for (std::size_t i = 0; i < log.size(); ++i) {
+          if (!log[i].is_string())
+            problem("/log/" + std::to_string(i), "must be a string", "");
+          else
+            out.options.log.push_back(log[i]);
+        }
+      }
+    }
+  }
+
+ private:
+  // A problem at a JSON pointer of the current document.
+  void problem(const std::string& pointer, const std::string& what, const std::string& hint) {
+    const std::string full = prefix_ + pointer;
+    problem_at(full.empty() ? file_ : file_ + ":" + full, what, hint);
+  }
+  // A problem at a location given in full (a file, file:line:column).
+  void problem_at(const std::string& where, const std::string& what, const std::string& hint) {
+    std::string s = where + ": " + what;
+    if (!hint.empty()) s += ". Hint: " + hint;
+    if (problems_.size() < 200) problems_.push_back(s);
+  }
+
+  // Evaluates the parameters of a registered type: expressions for numeric kinds.
+  Json evaluate_params(const Json& given, const BlockType& type, ParameterTable& params,
+                       const std::string& ptr, bool& ok) {
+    Json out = Json::object();
+    for (auto it = given.begin(); it != given.end(); ++it) {
+      const ParamSpec* spec = nullptr;
+      for (const auto& s : type.params)
+        if (s.name == it.key()) spec = &s;
+      const bool numeric =
+          spec && spec->kind != ParamKind::String && spec->kind != ParamKind::Boolean;
+      if (!numeric) {
+        out[it.key()] = it.value();
+        continue;
+      }
+      try {
+        out[it.key()] = params.resolve(it.value());
+      } catch (const Error& e) {
+        problem(ptr + "/" + it.key(), e.detail(), e.hint());
+        ok = false;
+      }
+    }
+    return out;
+  }
+
+  void add_block(const Json& b, const std::string& ptr, const std::string& base_dir,
+                 ParameterTable& params, const std::vector<std::string>& stack, DiagramFile& out,
+                 int depth, std::set<std::string>& failed) {
+    if (!b.is_object()) {
+      problem(ptr, "a block must be an object with \"name\" and \"type\", got " + kind_of(b), "");
+      return;
+    }
+    static const std::vector<std::string> keys = {"name", "type",    "params",
+                                                  "file", "diagram", "metadata"};
+    for (auto it = b.begin(); it != b.end(); ++it)
+      if (std::find(keys.begin(), keys.end(), it.key()) == keys.end())
+        problem(ptr + "/" + it.key(), "unknown key \"" + it.key().substr(0, 60) + "\"",
+                suggestion_hint(it.key(), keys));
+    if (!b.contains("name") || !b["name"].is_string()) {
+      problem(ptr, "missing \"name\" (a string)", "");
+      return;
+    }
+    const std::string name = b["name"];
+    if (!b.contains("type") || !b["type"].is_string()) {
+      problem(ptr, describe_block(name, "") + ": missing \"type\" (a string)", "");
+      failed.insert(name);
+      return;
+    }
+    const std::string type = b["type"];
+    const std::string who = describe_block(name, type);
+    const Json given = b.contains("params") ? b["params"] : Json::object();
+    if (!given.is_object()) {
+      problem(ptr + "/params", who + ": \"params\" must be an object, got " + kind_of(given), "");
+      failed.insert(name);
+      return;
+    }
+    if (type == "Subsystem") {
+      add_subsystem(b, ptr, who, name, given, base_dir, params, stack, out, depth, failed);
+      return;
+    }
+    if (!registry_.contains(type)) {
+      problem(ptr + "/type", who + ": unknown block type \"" + type.substr(0, 60) + "\"",
+              suggestion_hint(type, registry_.names()));
+      failed.insert(name);
+      return;
+    }
+    bool ok = true;
+    const Json evaluated = evaluate_params(given, registry_.get(type), params, ptr + "/params", ok);
+    if (!ok) {
+      failed.insert(name);
+      return;
+    }
+    try {
+      out.diagram.add(type, name, evaluated, registry_);
+    } catch (const ParamError& e) {
+      const bool known = !e.param().empty() && given.contains(base_param(e.param()));
+      problem(known ? ptr + "/params/" + base_param(e.param()) : ptr, e.what(), "");
+      failed.insert(name);
+    } catch (const Error& e) {
+      problem(ptr, e.what(), "");
+      failed.insert(name);
+    }
+  }
+
+  static std::string base_param(const std::string& p) { return p.substr(0, p.find('[')); }
+
+  void add_subsystem(const Json& b, const std::string& ptr, const std::string& who,
+                     const std::string& name, const Json& given, const std::string& base_dir,
+                     ParameterTable& params, const std::vector<std::string>& stack,
+                     DiagramFile& out, int depth, std::set<std::string>& failed) {
+    failed.insert(name);  // until it is built
+    if (depth >= kMaxNesting) {
+      problem(ptr, who + ": subsystems nested deeper than " + std::to_string(kMaxNesting), "");
+      return;
+    }
+    const bool has_file = b.contains("file"), has_inline = b.contains("diagram");
+    if (has_file == has_inline) {
+      problem(ptr, who + ": a Subsystem needs exactly one of \"file\" or \"diagram\"", "");
+      return;
+    }
+    // Masked-subsystem parameters: evaluated here, they override the inner table's entries.
+    Json overrides = Json::object();
+    for (auto it = given.begin(); it != given.end(); ++it) {
+      try {
+        overrides[it.key()] = it.value().is_string() || it.value().is_array()
+                                  ? params.resolve(it.value())
+                                  : it.value();
+      } catch (const Error& e) {
+        problem(ptr + "/params/" + it.key(), who + ": " + e.detail(), e.hint());
+        return;
+      }
+    }
+    Json inner_doc;
+    std::string inner_file = file_, inner_prefix, inner_dir = base_dir;
+    ParameterTable scope;  // files see only their own table; inline diagrams see ours too
+    std::vector<std::string> inner_stack = stack;
+    if (has_file) {
+      if (!b["file"].is_string()) {
+        problem(ptr + "/file", who + ": \"file\" must be a path string", "");
+        return;
+      }
+      const std::string path = join_path(base_dir, b["file"]);
+      if (std::find(stack.begin(), stack.end(), path) != stack.end()) {
+        std::string chain;
+        for (const auto& s : stack) chain += s + " -> ";
+        problem(ptr + "/file", who + ": subsystem file includes itself: " + chain + path,
+                "a diagram cannot contain itself");
+        return;
+      }
+      const std::size_t before = problems_.size();
+      if (!read(path, file_ + ":" + prefix_ + ptr + "/file", inner_doc)) {
+        if (problems_.size() > before) problems_.back() = problems_.back() + " (" + who + ")";
+        return;
+      }
+      inner_file = path;
+      inner_dir = dir_of(path);
+      inner_stack.push_back(path);
+    } else {
+      inner_doc = b["diagram"];
+      inner_prefix = prefix_ + ptr + "/diagram";
+      scope = params;
+    }
+    DiagramFile inner;
+    Loader sub(registry_, problems_);
+    const std::size_t before = problems_.size();
+    sub.build(inner_doc, inner_file, inner_prefix, inner_dir, scope, overrides, inner_stack, inner,
+              depth + 1);
+    if (problems_.size() > before) return;
+    try {
+      out.diagram.add_subsystem(name, inner.diagram);
+      failed.erase(name);
+    } catch (const Error& e) {
+      problem(ptr, e.what(), "");
+    }
+  }
+
+  void add_connection(const Json& c, const std::string& ptr, Diagram& d,
+                      const std::set<std::string>& failed) {
+    std::string from;
+    std::vector<std::string> to;
+    if (c.is_array() && c.size() == 2 && c[0].is_string() && c[1].is_string()) {
+      from = c[0];
+      to = {c[1]};
+    } else if (c.is_object() && c.contains("from") && c["from"].is_string() && c.contains("to")) {
+      from = c["from"];
+      if (c["to"].is_string()) {
+        to = {c["to"]};
+      } else if (c["to"].is_array()) {
+        for (const auto& t : c["to"]) {
+          if (!t.is_string()) {
+            problem(ptr + "/to", "targets must be \"block.port\" strings", "");
+            return;
+          }
+          to.push_back(t);
+        }
+      } else {
+        problem(ptr + "/to", "must be \"block.port\" or an array of them", "");
+        return;
+      }
+    } else {
+      problem(ptr, "a connection is [\"from.port\", \"to.port\"] or {\"from\": ..., \"to\": ...}",
+              "");
+      return;
+    }
+    auto block_of = [](const std::string& s) { return s.substr(0, s.rfind('.')); };
+    if (failed.count(block_of(from))) return;  // already reported
+    for (const auto& t : to) {
+      if (failed.count(block_of(t))) continue;
+      try {
+        d.connect(from, t);
+      } catch (const Error& e) {
+        problem(ptr, e.what(), "");
+      }
+    }
+  }
+
+  void read_simulation(const Json& s, ParameterTable& params, SimOptions& o) {
+    if (!s.is_object()) {
+      problem("/simulation", "must be an object", "");
+      return;
+    }
+    const auto& keys = sim_option_names();
+    Json resolved = Json::object();  // known keys, expressions evaluated
+    for (auto it = s.begin(); it != s.end(); ++it) {
+      if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
+        problem("/simulation/" + it.key(), "unknown setting \"" + it.key().substr(0, 60) + "\"",
+                suggestion_hint(it.key(), keys));
+        continue;
+      }
+      try {
+        const bool literal = it.key() == "solver" || it.value().is_boolean();
+        resolved[it.key()] = literal ? it.value() : params.resolve(it.value());
+      } catch (const Error& e) {
+        problem("/simulation/" + it.key(), e.detail(), e.hint());
+      }
+    }
+    for (auto it = resolved.begin(); it != resolved.end(); ++it) {
+      try {
+        o = sim_options_from_json(Json{{it.key(), it.value()}}, o);
+      } catch (const ParamError& e) {
+        problem("/simulation/" + it.key(), e.detail(), e.hint());
+      }
+    }
+  }
+
+  const Registry& registry_;
+  std::vector<std::string>& problems_;
+  std::string file_;
+  std::string prefix_;  // JSON pointer of this document inside its file (inline subsystems)
+};
+
+void apply_block_overrides(DiagramFile& f, const std::vector<Override>& block_overrides,
+                           const Registry& registry, std::vector<std::string>& problems) {
+  for (const auto& o : block_overrides) {
+    const auto dot = o.target.find('.');
+    const std::string block = o.target.substr(0, dot), param = o.target.substr(dot + 1);
+    try {
+      const BlockEntry& e = f.diagram.entry(block);
+      if (e.subsystem || e.type == "Custom")
+        throw ParamError(param, "--set on a subsystem or custom block is not supported",
+                         "set a diagram parameter instead");
+      Json params = e.params;
+      ParameterTable table;
+      for (auto it = f.parameters.begin(); it != f.parameters.end(); ++it)
+        table.define(it.key(), it.value());
+      params[param] = o.value.is_string() ? table.resolve(o.value) : o.value;
+      // Rebuild the diagram with the one block replaced, keeping order and connections.
+      Diagram rebuilt;
+      for (const auto& x : f.diagram.entries()) {
+        if (x.name == block)
+          rebuilt.add(x.type, x.name, params, registry);
+        else if (x.subsystem)
+          rebuilt.add_subsystem(x.name, *x.subsystem);
+        else if (x.type == "Custom" || x.params.is_null())
+          rebuilt.add_block(x.name, x.block, x.type);
+        else
+          rebuilt.add(x.type, x.name, x.params, registry);
+      }
+      for (const auto& c : f.diagram.connections()) rebuilt.connect(c.from, c.to);
+      f.diagram = std::move(rebuilt);
+    } catch (const Error& e) {
+      problems.push_back("--set " + o.target + ": " + e.what());
+    }
+  }
+}
+
+DiagramFile finish(const Json& doc, const std::string& origin, const std::string& base_dir,
+                   const std::vector<Override>& overrides, const Registry& registry,
+                   std::vector<std::string>& problems, const std::string& path) {
+  Json param_overrides = Json::object();
+  std::vector<Override> block_overrides;
+  for (const auto& o : overrides) {
+    if (o.target.find('.') == std::string::npos)
+      param_overrides[o.target] = o.value;
+    else
+      block_overrides.push_back(o);
+  }
+  DiagramFile out;
+  out.path = path;
+  Loader loader(registry, problems);
+  loader.build(doc, origin, "", base_dir, {}, param_overrides, {path}, out, 0);
+  if (problems.empty()) apply_block_overrides(out, block_overrides, registry, problems);
+  if (problems.empty()) {
+    try {
+      const Model check(out.diagram);  // unconnected inputs, algebraic loops
+    } catch (const Error& e) {
+      problems.push_back(origin + ": " + e.what());
+    }
+  }
+  if (!problems.empty()) {
+    std::string msg = problems.size() == 1
+                          ? problems[0]
+                          : std::to_string(problems.size()) + " problems in " + origin + ":";
+    if (problems.size() > 1)
+      for (const auto& p : problems) msg += "\n  " + p;
+    throw DiagramError(msg);
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& sim_option_names() {
+  static const std::vector<std::string> names = {"t_start",
+                                                 "t_end",
+                                                 "solver",
+                                                 "rtol",
+                                                 "atol",
+                                                 "max_step",
+                                                 "initial_step",
+                                                 "max_steps",
+                                                 "output_step",
+                                                 "output_times",
+                                                 "log_steps",
+                                                 "log_events",
+                                                 "max_consecutive_events",
+                                                 "log"};
+  return names;
+}
+
+SimOptions sim_options_from_json(const Json& s, SimOptions o) {
+  if (!s.is_object()) throw ParamError("simulation", "settings must be an object");
+  const auto& names = sim_option_names();
+  for (auto it = s.begin(); it != s.end(); ++it) {
+    const std::string& k = it.key();
+    const Json& v = it.value();
+    if (std::find(names.begin(), names.end(), k) == names.end())
+      throw ParamError(k, "unknown setting", suggestion_hint(k, names));
+    auto number = [&] { return param_value::to_number(k, v, {}); };
+    if (k == "t_start")
+      o.t_start = number();
+    else if (k == "t_end")
+      o.t_end = number();
+    else if (k == "rtol")
+      o.rtol = number();
+    else if (k == "atol")
+      o.atol = number();
+    else if (k == "max_step")
+      o.max_step = number();
+    else if (k == "initial_step")
+      o.initial_step = number();
+    else if (k == "output_step")
+      o.output_step = number();
+    else if (k == "max_steps")
+      o.max_steps = param_value::to_integer(k, v, check::at_least(1));
+    else if (k == "max_consecutive_events")
+      o.max_consecutive_events = param_value::to_integer(k, v, check::at_least(1));
+    else if (k == "output_times")
+      o.output_times = param_value::to_vector(k, v, {});
+    else if (k == "log_steps")
+      o.log_steps = param_value::to_boolean(k, v);
+    else if (k == "log_events")
+      o.log_events = param_value::to_boolean(k, v);
+    else if (k == "solver") {
+      const std::string m = param_value::to_string(k, v, check::one_of({"bdf", "adams"}));
+      o.method = m == "bdf" ? Method::Bdf : Method::Adams;
+    } else if (k == "log") {
+      if (!v.is_array()) throw ParamError(k, "must be an array of \"block.port\" names");
+      o.log.clear();
+      for (const auto& x : v) o.log.push_back(param_value::to_string(k, x, {}));
+    }
+  }
+  return o;
+}
+
+Override parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ParamError("--set", "expected NAME=VALUE or BLOCK.PARAM=VALUE, got \"" + text + "\"");
+  Override o;
+  o.target = text.substr(0, eq);
+  const std::string value = text.substr(eq + 1);
+  try {
+    o.value = Json::parse(value);
+  } catch (const Json::parse_error&) {
+    o.value = value;  // an expression or a bare string
+  }
+  return o;
+}
+
+DiagramFile load_diagram_file(const std::string& path, const std::vector<Override>& overrides,
+                              const Registry& registry) {
+  std::vector<std::string> problems;
+  Loader reader(registry, problems);
+  Json doc;
+  if (!reader.read(path, path, doc)) throw DiagramError(problems.front());
+  return finish(doc, path, dir_of(path), overrides, registry, problems, path);
+}
+
+DiagramFile load_diagram_json(const Json& doc, const std::string& origin,
+                              const std::string& base_dir, const std::vector<Override>& overrides,
+                              const Registry& registry) {
+  std::vector<std::string> problems;
+  return finish(doc, origin, base_dir, overrides, registry, problems, "");
+}
+
+}  // namespace blocksim

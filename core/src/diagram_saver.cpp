@@ -1,0 +1,117 @@
+#include <fstream>
+#include <sstream>
+
+#include "blocksim/diagram_file.hpp"
+
+namespace blocksim {
+
+Json sim_options_to_json(const SimOptions& o) {
+  Json s = Json::object();
+  s["t_start"] = o.t_start;
+  s["t_end"] = o.t_end;
+  s["solver"] = o.method == Method::Bdf ? "bdf" : "adams";
+  s["rtol"] = o.rtol;
+  s["atol"] = o.atol;
+  if (o.max_step > 0) s["max_step"] = o.max_step;
+  if (o.initial_step > 0) s["initial_step"] = o.initial_step;
+  s["max_steps"] = o.max_steps;
+  if (o.output_step > 0) s["output_step"] = o.output_step;
+  if (!o.output_times.empty()) s["output_times"] = o.output_times;
+  if (o.log_steps) s["log_steps"] = true;
+  if (o.log_events) s["log_events"] = true;
+  s["max_consecutive_events"] = o.max_consecutive_events;
+  return s;
+}
+
+Json diagram_to_json(const Diagram& d, const SimOptions* options, const std::string& description) {
+  Json out = Json::object();
+  out["version"] = kDiagramFormatVersion;
+  if (!description.empty()) out["description"] = description;
+  Json blocks = Json::array();
+  for (const auto& e : d.entries()) {
+    Json b = {{"name", e.name}, {"type", e.type}};
+    if (e.subsystem) {
+      b["diagram"] = diagram_to_json(*e.subsystem);
+    } else if (e.params.is_null()) {
+      throw DiagramError(describe_block(e.name, e.type) +
+                             ": was added as a C++ object and has no parameters to save",
+                         "register its type (Registry::add) and add it by type name");
+    } else {
+      b["params"] = e.params;
+    }
+    blocks.push_back(std::move(b));
+  }
+  out["blocks"] = std::move(blocks);
+  Json cs = Json::array();
+  for (const auto& c : d.connections())
+    cs.push_back(Json::array({d.port_name(c.from, true), d.port_name(c.to, false)}));
+  out["connections"] = std::move(cs);
+  if (options) {
+    out["simulation"] = sim_options_to_json(*options);
+    if (!options->log.empty()) out["log"] = options->log;
+  }
+  return out;
+}
+
+void save_diagram_file(const std::string& path, const Diagram& diagram, const SimOptions* options,
+                       const std::string& description) {
+  const std::string text = diagram_to_json(diagram, options, description).dump(2) + "\n";
+  std::ofstream f(path);
+  if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");
+  f << text;
+  if (!f) throw Error(path + ": write failed");
+}
+
+namespace {
+
+std::string dot_id(const std::string& path) {
+  std::string s = "\"" + path + "\"";
+  return s;
+}
+
+void dot_body(const Diagram& d, const std::string& prefix, std::ostringstream& os, int indent) {
+  const std::string pad(indent, ' ');
+  for (const auto& e : d.entries()) {
+    const std::string id = prefix + e.name;
+    if (e.subsystem) {
+      os << pad << "subgraph \"cluster_" << id << "\" {\n"
+         << pad << "  label=\"" << e.name << " (Subsystem)\";\n";
+      dot_body(*e.subsystem, id + "/", os, indent + 2);
+      os << pad << "}\n";
+      continue;
+    }
+    std::string ins, outs;
+    for (const auto& p : e.block->inputs())
+      ins += (ins.empty() ? "" : "|") + ("<i_" + p.name + "> " + p.name);
+    for (const auto& p : e.block->outputs())
+      outs += (outs.empty() ? "" : "|") + ("<o_" + p.name + "> " + p.name);
+    os << pad << dot_id(id) << " [label=\"{{" << ins << "}|" << e.name << "\\n"
+       << e.type << "|{" << outs << "}}\"];\n";
+  }
+  for (const auto& c : d.connections()) {
+    const auto& src = d.entry(c.from.block);
+    const auto& dst = d.entry(c.to.block);
+    auto end = [&](const BlockEntry& e, int port, bool out) {
+      if (e.subsystem) {  // edges end at the inner Inport/Outport block
+        const auto names = out ? e.subsystem->outports() : e.subsystem->inports();
+        return dot_id(prefix + e.name + "/" + names[port]);
+      }
+      const std::string pname = out ? e.block->outputs()[port].name : e.block->inputs()[port].name;
+      return dot_id(prefix + e.name) + ":" + (out ? "o_" : "i_") + pname;
+    };
+    os << pad << end(src, c.from.port, true) << " -> " << end(dst, c.to.port, false) << ";\n";
+  }
+}
+
+}  // namespace
+
+std::string diagram_to_dot(const Diagram& d) {
+  std::ostringstream os;
+  os << "digraph blocksim {\n  rankdir=LR;\n  node [shape=record, fontname=\"Helvetica\", "
+        "fontsize=10];\n";
+  dot_body(d, "", os, 2);
+  os << "}\n";
+  return os.str();
+}
+
+}  // namespace blocksim

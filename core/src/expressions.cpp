@@ -1,0 +1,109 @@
+#include "expressions.hpp"
+
+#include <muParser.h>
+
+#include <cmath>
+#include <deque>
+
+#include "suggest.hpp"
+
+namespace blocksim {
+namespace {
+
+// Collects the names muParser does not know, so they can be resolved from the table.
+struct Unknowns {
+  std::deque<double> storage;
+  std::vector<std::string> names;
+};
+
+double* collect_unknown(const mu::char_type* name, void* user) {
+  auto* u = static_cast<Unknowns*>(user);
+  u->names.emplace_back(name);
+  u->storage.push_back(0.0);
+  return &u->storage.back();
+}
+
+}  // namespace
+
+void ParameterTable::define(const std::string& name, Json value) {
+  raw_[name] = std::move(value);
+  done_.erase(name);
+}
+
+std::vector<std::string> ParameterTable::names() const {
+  std::vector<std::string> out;
+  for (const auto& kv : raw_) out.push_back(kv.first);
+  return out;
+}
+
+Json ParameterTable::value(const std::string& name) {
+  if (auto it = done_.find(name); it != done_.end()) return it->second;
+  auto it = raw_.find(name);
+  if (it == raw_.end())
+    throw ParamError("", "unknown parameter \"" + name + "\"", suggestion_hint(name, names()));
+  if (busy_[name]) throw ParamError("", "parameter \"" + name + "\" is defined in terms of itself");
+  busy_[name] = true;
+  Json v;
+  try {
+    v = resolve(it->second);
+  } catch (...) {
+    busy_[name] = false;
+    throw;
+  }
+  busy_[name] = false;
+  done_[name] = v;
+  return v;
+}
+
+double ParameterTable::evaluate(const std::string& expression) {
+  if (expression.size() > 10000) throw ParamError("", "expression longer than 10000 characters");
+  try {
+    mu::Parser p;
+    p.DefineConst("pi", M_PI);
+    p.DefineConst("e", M_E);
+    Unknowns unknowns;
+    p.SetVarFactory(collect_unknown, &unknowns);
+    p.SetExpr(expression);
+    p.Eval();  // parses, creating every unknown name through the factory
+    std::map<std::string, double> values;
+    for (const auto& name : unknowns.names) {
+      const Json v = value(name);
+      if (!v.is_number())
+        throw ParamError("", "parameter \"" + name + "\" is not a number and cannot be used in \"" +
+                                 expression.substr(0, 80) + "\"");
+      values[name] = v.get<double>();
+    }
+    for (const auto& [name, ptr] : p.GetVar()) *ptr = values[name];
+    const double x = p.Eval();
+    if (!std::isfinite(x))
+      throw ParamError(
+          "", "expression \"" + expression.substr(0, 80) + "\" evaluates to " + std::to_string(x));
+    return x;
+  } catch (const mu::Parser::exception_type& e) {
+    throw ParamError("", "bad expression \"" + expression.substr(0, 80) + "\": " + e.GetMsg());
+  }
+}
+
+Json ParameterTable::resolve(const Json& v) {
+  if (v.is_string()) {
+    const std::string s = v.get<std::string>();
+    if (has(s)) return value(s);
+    if (s == "inf" || s == "+inf" || s == "-inf" || s == "Infinity" || s == "-Infinity")
+      return v;  // infinities stay spelt out; the parameter's check decides if they are allowed
+    return evaluate(s);
+  }
+  if (v.is_array()) {
+    Json out = Json::array();
+    for (const auto& x : v) out.push_back(resolve(x));
+    return out;
+  }
+  return v;
+}
+
+Json ParameterTable::evaluated_table() {
+  Json out = Json::object();
+  for (const auto& kv : raw_) out[kv.first] = value(kv.first);
+  return out;
+}
+
+}  // namespace blocksim

@@ -1,0 +1,19 @@
+# blocksim._core: the pybind11 module (one bind_*.cpp per area) over the same libblocksim the
+# CLI uses. Built by scikit-build-core (`pip install .`, see pyproject.toml).
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 3 CONFIG REQUIRED)
+
+pybind11_add_module(_core
+  src/module.cpp
+  src/json_convert.cpp
+  src/bind_errors.cpp
+  src/bind_result.cpp
+  src/bind_block.cpp
+  src/bind_diagram.cpp
+  src/bind_registry.cpp)
+target_link_libraries(_core PRIVATE blocksim blocksim_warnings)
+# pybind11's own headers trip -Wshadow; keep our warnings on our code only.
+target_compile_options(_core PRIVATE -Wno-shadow)
+set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN")
+install(TARGETS _core LIBRARY DESTINATION blocksim)
+install(TARGETS blocksim LIBRARY DESTINATION blocksim)

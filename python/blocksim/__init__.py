@@ -1,0 +1,24 @@
+"""blocksim: block-diagram simulation with SUNDIALS CVODE, from Python.
+
+    import blocksim
+    d = blocksim.Diagram()
+    d.add("Step", "ref", time=0)
+    d.add("PID", "pid", kp=17, ki=200)
+    d.add("TransferFunction", "motor", num=[1], den=[1, 2, 0])
+    d.connect("ref.y", "pid.r"); d.connect("motor.y", "pid.y"); d.connect("pid.u", "motor.u")
+    r = d.simulate(0.5, dt=1e-3)
+    r["motor.y"]            # NumPy view, no copy
+    r.plot()
+
+The engine is the same C++ library as the `blocksim` command; this package is a thin layer.
+"""
+from . import _core
+from ._core import (Block, Context, DiagramError, Error, Model, ParamError, Result,
+                    SolverError, block_params, block_types, describe, json_schema)
+from .diagram import Diagram, load
+from . import results as _results  # adds Result.plot / to_pandas / _repr_html_
+
+__all__ = ["Block", "Context", "Diagram", "DiagramError", "Error", "Model", "ParamError",
+           "Result", "SolverError", "block_params", "block_types", "describe", "json_schema",
+           "load"]
+__version__ = "0.1.0"

@@ -1,0 +1,160 @@
+"""The Python face of a diagram: building, loading, saving, simulating, notebook display."""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+from typing import Any, Iterable, Mapping
+
+from . import _core
+
+_SOLVER_ALIASES = {"BDF": "bdf", "Adams": "adams", "bdf": "bdf", "adams": "adams"}
+
+
+class Diagram:
+    """Blocks by name and their connections, plus default simulation settings.
+
+    Every block, built-in or plugin, is created through the registry:
+    ``d.add("PID", "pid", kp=17, ki=200)``; Python-defined blocks (subclasses of
+    ``blocksim.Block``) go in with ``d.add_block(name, block)``.
+    """
+
+    def __init__(self, description: str = ""):
+        self._d = _core.Diagram()
+        self.options: dict[str, Any] = _core.default_options()
+        self.description = description
+        self.parameters: dict[str, Any] = {}
+        self._source: tuple | None = None  # (kind, payload, base_dir) when loaded
+        self._python_blocks: dict[str, Any] = {}
+
+    # --- building ---
+    def add(self, type: str, name: str, **params) -> str:
+        """Add a block of a registered type; returns its name."""
+        self._d.add(type, name, params)
+        self._source = None
+        return name
+
+    def add_block(self, name: str, block: "_core.Block", type: str | None = None) -> str:
+        """Add a Python-defined block (a ``blocksim.Block`` subclass instance)."""
+        self._d.add_block(name, block, type or block.__class__.__name__)
+        self._python_blocks[name] = block
+        self._source = None
+        return name
+
+    def add_subsystem(self, name: str, diagram: "Diagram") -> str:
+        """Add ``diagram`` (copied) as a block; its Inport/Outport blocks become the ports."""
+        self._d.add_subsystem(name, diagram._d)
+        self._source = None
+        return name
+
+    def connect(self, src: str, *dsts: str) -> None:
+        """Connect output ``src`` ("block.port") to one or more inputs."""
+        if not dsts:
+            raise TypeError("connect(src, dst, ...) needs at least one destination")
+        for dst in dsts:
+            self._d.connect(src, dst)
+        self._source = None
+
+    # --- inspection ---
+    @property
+    def blocks(self) -> list[str]:
+        return self._d.block_names()
+
+    def block_type(self, name: str) -> str:
+        return self._d.block_type(name)
+
+    def block_params(self, name: str) -> dict:
+        return self._d.block_params(name)
+
+    @property
+    def connections(self) -> list[tuple[str, str]]:
+        return self._d.connections()
+
+    # --- running ---
+    def simulate(self, t_end: float | None = None, dt: float | None = None, *,
+                 params: Mapping[str, Any] | None = None, **options) -> "_core.Result":
+        """Simulate and return a Result.
+
+        Options: t_start, t_end, dt (output step), output_times, rtol, atol, solver ("bdf" or
+        "adams"), max_step, initial_step, max_steps, log (list of "block.port"), log_steps,
+        log_events, max_consecutive_events. ``params`` overrides diagram parameters ("Kp") or
+        block parameters ("pid.kp") for this run. Raises SolverError (with ``.result``, the
+        partial result) when the run fails. Releases the GIL while it runs.
+        """
+        opts = dict(self.options)
+        if t_end is not None:
+            opts["t_end"] = t_end
+        if dt is not None:
+            opts["output_step"] = dt
+        if "solver" in options:
+            options["solver"] = _SOLVER_ALIASES.get(options["solver"], options["solver"])
+        if "dt" in options:
+            options["output_step"] = options.pop("dt")
+        opts.update(options)
+        diagram = self._d
+        if params:
+            diagram = self._with_overrides(params)._d
+        return _core.simulate(diagram, opts)
+
+    def compile(self) -> "_core.Model":
+        """The compiled model, for repeated runs with ``blocksim._core.simulate_model``."""
+        return _core.Model(self._d)
+
+    def _with_overrides(self, params: Mapping[str, Any]) -> "Diagram":
+        if self._python_blocks:
+            raise _core.DiagramError("params= needs a diagram without Python-defined blocks")
+        if self._source and self._source[0] == "file":
+            return load(self._source[1], overrides=dict(params))
+        doc = self.to_dict()
+        return load(doc, overrides=dict(params), base_dir=self._source[2] if self._source else ".")
+
+    # --- saving and display ---
+    def to_dict(self) -> dict:
+        return self._d.to_json(self.options, self.description)
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write the diagram (parameters evaluated, subsystems inline) as JSON."""
+        with open(path, "w") as f:
+            json.dump(self.to_dict(), f, indent=2)
+            f.write("\n")
+
+    def to_dot(self) -> str:
+        return self._d.to_dot()
+
+    def _repr_svg_(self) -> str | None:
+        """A picture of the diagram in Jupyter (needs Graphviz's ``dot``)."""
+        dot = shutil.which("dot")
+        if not dot:
+            return None
+        r = subprocess.run([dot, "-Tsvg"], input=self.to_dot(), capture_output=True, text=True,
+                           timeout=30)
+        return r.stdout if r.returncode == 0 else None
+
+    def __repr__(self) -> str:
+        return (f"<blocksim.Diagram {len(self.blocks)} blocks, {len(self.connections)} "
+                f"connections{': ' + self.description[:60] if self.description else ''}>")
+
+
+def load(source: str | os.PathLike | Mapping, overrides: Mapping[str, Any] | None = None,
+         base_dir: str = ".", **parameters) -> Diagram:
+    """Load a diagram from a JSON file or a dict.
+
+    Keyword arguments override diagram parameters (``load(path, Kp=20)``); ``overrides`` also
+    takes block parameters (``{"pid.kp": 20}``).
+    """
+    ov = dict(overrides or {})
+    ov.update(parameters)
+    if isinstance(source, Mapping):
+        core, options, info = _core.load_json(dict(source), "<dict>", base_dir, ov)
+        kind, payload = "dict", dict(source)
+    else:
+        path = os.fspath(source)
+        core, options, info = _core.load_file(path, ov)
+        kind, payload, base_dir = "file", path, os.path.dirname(path) or "."
+    d = Diagram(info["description"])
+    d._d = core
+    d.options = options
+    d.parameters = info["parameters"]
+    d._source = (kind, payload, base_dir)
+    return d

@@ -1,0 +1,159 @@
+// Diagrams, loading/saving, compiled models and simulate(). simulate() releases the GIL, so
+// threads run simulations concurrently.
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <chrono>
+
+#include "bindings.hpp"
+#include "blocksim/diagram_file.hpp"
+#include "blocksim/model.hpp"
+#include "blocksim/simulator.hpp"
+
+namespace blocksim::python {
+namespace {
+
+Json options_json(const SimOptions& o) {
+  Json j = sim_options_to_json(o);
+  j["log"] = o.log;
+  return j;
+}
+
+std::vector<Override> overrides_from(const py::dict& d) {
+  std::vector<Override> out;
+  for (auto item : d)
+    out.push_back({py::str(item.first).cast<std::string>(), to_json(item.second)});
+  return out;
+}
+
+py::tuple file_tuple(DiagramFile f) {
+  py::dict info;
+  info["description"] = f.description;
+  info["parameters"] = from_json(f.parameters);
+  info["metadata"] = from_json(f.metadata);
+  info["plugins"] = f.plugins;
+  info["path"] = f.path;
+  return py::make_tuple(std::move(f.diagram), from_json(options_json(f.options)), info);
+}
+
+Result run(const Model& model, const SimOptions& opt) {
+  py::gil_scoped_release release;
+  return simulate(model, opt);
+}
+
+}  // namespace
+
+void bind_diagram(py::module_& m) {
+  py::class_<Diagram>(m, "Diagram", "Blocks by name and their connections (the C++ core).")
+      .def(py::init<>())
+      .def(
+          "add",
+          [](Diagram& d, const std::string& type, const std::string& name, py::dict params) {
+            d.add(type, name, to_json(params));
+          },
+          py::arg("type"), py::arg("name"), py::arg("params") = py::dict())
+      .def(
+          "add_block",
+          [](Diagram& d, const std::string& name, std::shared_ptr<Block> block,
+             const std::string& type) { d.add_block(name, std::move(block), type); },
+          py::arg("name"), py::arg("block"), py::arg("type") = "Python")
+      .def("add_subsystem", &Diagram::add_subsystem, py::arg("name"), py::arg("diagram"))
+      .def("connect", py::overload_cast<const std::string&, const std::string&>(&Diagram::connect),
+           py::arg("src"), py::arg("dst"))
+      .def("block_names",
+           [](const Diagram& d) {
+             std::vector<std::string> out;
+             for (const auto& e : d.entries()) out.push_back(e.name);
+             return out;
+           })
+      .def("block_type", [](const Diagram& d, const std::string& n) { return d.entry(n).type; })
+      .def("block_params",
+           [](const Diagram& d, const std::string& n) { return from_json(d.entry(n).params); })
+      .def("ports",
+           [](const Diagram& d, const std::string& n) {
+             const Block& b = *d.entry(n).block;
+             py::dict out;
+             std::vector<std::pair<std::string, int>> in, o;
+             for (const auto& p : b.inputs()) in.emplace_back(p.name, p.width);
+             for (const auto& p : b.outputs()) o.emplace_back(p.name, p.width);
+             out["inputs"] = in;
+             out["outputs"] = o;
+             return out;
+           })
+      .def("connections",
+           [](const Diagram& d) {
+             std::vector<std::pair<std::string, std::string>> out;
+             for (const auto& c : d.connections())
+               out.emplace_back(d.port_name(c.from, true), d.port_name(c.to, false));
+             return out;
+           })
+      .def(
+          "to_json",
+          [](const Diagram& d, py::object options, const std::string& description) {
+            SimOptions o;
+            if (!options.is_none()) o = sim_options_from_json(to_json(options));
+            return from_json(diagram_to_json(d, options.is_none() ? nullptr : &o, description));
+          },
+          py::arg("options") = py::none(), py::arg("description") = "")
+      .def("to_dot", &diagram_to_dot);
+
+  py::class_<Model, std::shared_ptr<Model>>(m, "Model", "A diagram compiled to flat form.")
+      .def(py::init<const Diagram&>(), py::arg("diagram"))
+      .def_property_readonly("num_states", &Model::num_states)
+      .def("signals", [](const Model& mo) {
+        std::vector<std::string> out;
+        for (const auto& s : mo.signals()) out.push_back(s.name);
+        return out;
+      });
+
+  m.def(
+      "simulate",
+      [](const Diagram& d, py::dict options) {
+        const SimOptions opt = sim_options_from_json(to_json(options));
+        const Model model(d);
+        return run(model, opt);
+      },
+      py::arg("diagram"), py::arg("options"),
+      "run a diagram; options as in the \"simulation\" JSON");
+  m.def(
+      "simulate_model",
+      [](const Model& model, py::dict options) {
+        return run(model, sim_options_from_json(to_json(options)));
+      },
+      py::arg("model"), py::arg("options"));
+  m.def(
+      "load_file",
+      [](const std::string& path, py::dict overrides) {
+        return file_tuple(load_diagram_file(path, overrides_from(overrides)));
+      },
+      py::arg("path"), py::arg("overrides") = py::dict(), "-> (Diagram, options, info)");
+  m.def(
+      "load_json",
+      [](py::dict doc, const std::string& origin, const std::string& base_dir, py::dict overrides) {
+        return file_tuple(
+            load_diagram_json(to_json(doc), origin, base_dir, overrides_from(overrides)));
+      },
+      py::arg("doc"), py::arg("origin") = "<dict>", py::arg("base_dir") = ".",
+      py::arg("overrides") = py::dict());
+  m.def("default_options", [] { return from_json(options_json(SimOptions{})); });
+  m.def(
+      "time_cpp_run",
+      [](const Model& model, py::dict options, int repetitions) {
+        // Median wall time of `repetitions` runs timed inside C++ (the reference for the
+        // Python-overhead benchmark).
+        const SimOptions opt = sim_options_from_json(to_json(options));
+        py::gil_scoped_release release;
+        std::vector<double> times;
+        for (int i = 0; i < repetitions; ++i) {
+          const auto t0 = std::chrono::steady_clock::now();
+          simulate(model, opt);
+          times.push_back(
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+        std::sort(times.begin(), times.end());
+        return times[times.size() / 2];
+      },
+      py::arg("model"), py::arg("options"), py::arg("repetitions") = 21);
+}
+
+}  // namespace blocksim::python

@@ -1,0 +1,91 @@
+// Result: NumPy views onto the C++ buffers (no copies); the arrays keep the Result alive.
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "blocksim/result.hpp"
+
+namespace blocksim::python {
+namespace {
+
+py::array view(const std::vector<double>& data, std::size_t rows, int width, py::handle owner) {
+  const auto n = static_cast<py::ssize_t>(rows);
+  if (width == 1) return py::array_t<double>({n}, {sizeof(double)}, data.data(), owner);
+  return py::array_t<double>(
+      {n, static_cast<py::ssize_t>(width)},
+      {static_cast<py::ssize_t>(width * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
+      data.data(), owner);
+}
+
+py::dict stats_dict(const SolverStats& s) {
+  py::dict d;
+  d["steps"] = s.steps;
+  d["rhs_evals"] = s.rhs_evals;
+  d["jac_evals"] = s.jac_evals;
+  d["root_evals"] = s.root_evals;
+  d["error_test_failures"] = s.error_test_failures;
+  d["nonlinear_iterations"] = s.nonlinear_iterations;
+  d["nonlinear_failures"] = s.nonlinear_failures;
+  d["zero_crossings"] = s.zero_crossings;
+  d["time_events"] = s.time_events;
+  d["sample_hits"] = s.sample_hits;
+  d["reinits"] = s.reinits;
+  return d;
+}
+
+}  // namespace
+
+void bind_result(py::module_& m) {
+  py::class_<Result>(m, "Result", "Logged signals of a run, as NumPy arrays (views, no copies).")
+      .def_property_readonly(
+          "t",
+          [](py::object self) {
+            const Result& r = self.cast<const Result&>();
+            return view(r.t, r.t.size(), 1, self);
+          },
+          "time vector")
+      .def(
+          "__getitem__",
+          [](py::object self, const std::string& name) {
+            const Result& r = self.cast<const Result&>();
+            const Series& s = r.get(name);
+            return view(s.data, r.t.size(), s.width, self);
+          },
+          py::arg("name"), "signal \"block.port\": shape (n,) or (n, width)")
+      .def("__contains__", &Result::has)
+      .def("__len__", [](const Result& r) { return r.t.size(); })
+      .def(
+          "keys",
+          [](const Result& r) {
+            std::vector<std::string> k;
+            for (const auto& s : r.series) k.push_back(s.name);
+            return k;
+          },
+          "names of the logged signals")
+      .def_property_readonly(
+          "stats", [](const Result& r) { return stats_dict(r.stats); }, "solver statistics")
+      .def_property_readonly(
+          "events",
+          [](const Result& r) {
+            py::list out;
+            for (const auto& e : r.events) out.append(py::make_tuple(e.t, e.block, e.what));
+            return out;
+          },
+          "events as (t, block, what)")
+      .def_readonly("ok", &Result::ok, "False when the run failed (the data is partial)")
+      .def_readonly("error", &Result::error, "the failure's message when not ok")
+      .def("at", &Result::at, py::arg("name"), py::arg("t"), py::arg("k") = 0,
+           "linear interpolation of element k of a signal at time t")
+      .def("write_csv", py::overload_cast<const std::string&>(&Result::write_csv, py::const_))
+      .def("write", &Result::write, "write .csv or .json by extension")
+      .def("__repr__", [](const Result& r) {
+        std::string s = "<blocksim.Result " + std::to_string(r.t.size()) + " samples";
+        if (!r.t.empty())
+          s += ", t = [" + std::to_string(r.t.front()) + ", " + std::to_string(r.t.back()) + "]";
+        s += ", " + std::to_string(r.series.size()) + " signals, " + std::to_string(r.stats.steps) +
+             " steps" + (r.ok ? "" : ", FAILED: " + r.error) + ">";
+        return s;
+      });
+}
+
+}  // namespace blocksim::python
