@@ -1,17 +1,38 @@
 #include "blocksim/blocks/builtin.hpp"
 
+#include "blocksim/blocks/abs.hpp"
+#include "blocksim/blocks/ball_screw_actuator.hpp"
 #include "blocksim/blocks/constant.hpp"
+#include "blocksim/blocks/dead_zone.hpp"
+#include "blocksim/blocks/delay_robust_smc.hpp"
+#include "blocksim/blocks/demux.hpp"
+#include "blocksim/blocks/derivative.hpp"
+#include "blocksim/blocks/disturbance_source.hpp"
 #include "blocksim/blocks/gain.hpp"
 #include "blocksim/blocks/hit_crossing.hpp"
 #include "blocksim/blocks/integrator.hpp"
+#include "blocksim/blocks/mux.hpp"
 #include "blocksim/blocks/output_predictor.hpp"
 #include "blocksim/blocks/pid.hpp"
+#include "blocksim/blocks/polynomial.hpp"
+#include "blocksim/blocks/product.hpp"
+#include "blocksim/blocks/pulse.hpp"
+#include "blocksim/blocks/quadratic_map.hpp"
+#include "blocksim/blocks/ramp.hpp"
+#include "blocksim/blocks/recorder.hpp"
+#include "blocksim/blocks/saturation.hpp"
+#include "blocksim/blocks/sign.hpp"
+#include "blocksim/blocks/sine.hpp"
+#include "blocksim/blocks/sliding_mode_controller.hpp"
 #include "blocksim/blocks/state_space.hpp"
 #include "blocksim/blocks/step.hpp"
 #include "blocksim/blocks/subsystem.hpp"
 #include "blocksim/blocks/sum.hpp"
+#include "blocksim/blocks/time_table.hpp"
 #include "blocksim/blocks/transfer_function.hpp"
 #include "blocksim/blocks/transport_delay.hpp"
+#include "blocksim/blocks/unit_delay.hpp"
+#include "blocksim/blocks/zero_order_hold.hpp"
 #include "blocksim/registry.hpp"
 
 namespace blocksim {
@@ -25,11 +46,32 @@ void register_builtin_blocks(Registry& r) {
   r.add<Sum>();
   r.add<Integrator>();
   r.add<HitCrossing>();
+  r.add<Ramp>();
+  r.add<Sine>();
+  r.add<Pulse>();
+  r.add<TimeTable>();
+  r.add<Product>();
+  r.add<Saturation>();
+  r.add<DeadZone>();
+  r.add<Abs>();
+  r.add<Sign>();
+  r.add<Derivative>();
+  r.add<Mux>();
+  r.add<Demux>();
+  r.add<ZeroOrderHold>();
+  r.add<UnitDelay>();
+  r.add<Recorder>();
   r.add<TransferFunction>();
   r.add<StateSpace>();
   r.add<Pid>();
   r.add<TransportDelay>();
   r.add<OutputPredictor>();
+  r.add<QuadraticMap>();
+  r.add<Polynomial>();
+  r.add<BallScrewActuator>();
+  r.add<DisturbanceSource>();
+  r.add<SlidingModeController>();
+  r.add<DelayRobustSMC>();
 }
 
 }  // namespace blocksim

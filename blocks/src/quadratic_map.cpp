@@ -13,7 +13,6 @@ const ParamTable<QuadraticMap::Params>& QuadraticMap::param_table() {
   return t;
 }
 
-QuadraticMap::QuadraticMap(const Params& p)
-    : ClampedPolynomial({p.a, p.b, p.c}, p.lower, "a") {}
+QuadraticMap::QuadraticMap(const Params& p) : ClampedPolynomial({p.a, p.b, p.c}, p.lower, "a") {}
 
 }  // namespace blocksim

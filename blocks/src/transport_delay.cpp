@@ -88,11 +88,11 @@ void TransportDelay::on_step_accepted(const Context& ctx, Work& work) const {
     w.jumps.push_back(t);  // the output switches from `initial` to u(t0) at t0 + delay
     return;
   }
-  if (t == w.line.back_time()) {  // called again after an event: record a jump if u changed
-    const double* last = w.line.back_value();
-    if (std::equal(u, u + p_.width, last)) return;
+  if (t == w.line.back_time()) {  // called again after an event
+    // Always split the history here, so that slopes are estimated on each side of a kink.
+    const bool jumped = !std::equal(u, u + p_.width, w.line.back_value());
     w.line.push(t, u);
-    if (w.jumps.empty() || w.jumps.back() != t) w.jumps.push_back(t);
+    if (jumped && (w.jumps.empty() || w.jumps.back() != t)) w.jumps.push_back(t);
     return;
   }
   w.line.push(t, u);

@@ -65,6 +65,9 @@ class Run final : public OdeSystem {
     if (xd_.empty()) xd_.push_back(0.0);
     signals_.assign(std::max(1, m.signal_size()), 0.0);
     zc_.assign(std::max(1, m.num_zero_crossings()), 0.0);
+    zc_before_.assign(m.num_zero_crossings(), 0.0);
+    zc_after_.assign(m.num_zero_crossings(), 0.0);
+    handled_.assign(m.num_zero_crossings(), 0);
     for (const auto& fb : m.blocks()) {
       owned_work_.push_back(fb.block->make_work());
       work_.push_back(owned_work_.back().get());
@@ -90,6 +93,12 @@ class Run final : public OdeSystem {
       for (std::size_t z = 0; z < blk.zero_crossings().size(); ++z)
         zc_owner_.push_back({static_cast<int>(b), static_cast<int>(z)});
     }
+    std::vector<int> rank(m.blocks().size(), static_cast<int>(m.blocks().size()));
+    for (std::size_t i = m.schedule().size(); i-- > 0;)
+      rank[m.schedule()[i].block] = static_cast<int>(i);
+    std::stable_sort(
+        samples_.begin(), samples_.end(),
+        [&](const SampleClock& a, const SampleClock& b) { return rank[a.block] < rank[b.block]; });
     select_log();
     setup_output_grid();
   }
@@ -281,7 +290,10 @@ class Run final : public OdeSystem {
   // Log at the current instant (state x_) if it is a grid point, or for every-step logging.
   void log_now(double t) {
     bool on_grid = false;
-    while (next_grid_ < grid_.size() && grid_[next_grid_] <= t) {
+    // Grid points within rounding of t count as t (0.1 * 3 vs an event at 0.3), so CVODE is
+    // never asked for an output time a few ulps ahead.
+    const double tol = 1e-12 * std::max(1.0, std::fabs(t));
+    while (next_grid_ < grid_.size() && grid_[next_grid_] <= t + tol) {
       on_grid = true;
       ++next_grid_;
     }
@@ -318,22 +330,22 @@ class Run final : public OdeSystem {
         const Block& blk = *model_.blocks()[b].block;
         if (!due(blk.next_time_event(contexts_[b]), t)) continue;
         EventContext ec(&frame_, &model_.blocks()[b].slots, &changed_);
-        blk.on_time_event(ec);
+        guarded(b, [&] { blk.on_time_event(ec); });
+        mark_handled(b, handled_);
         ++result_.stats.time_events;
         add_event(t, b, "time event");
         ran = true;
       }
       if (ran) eval_outputs(true);
       bool sampled = false;
-      for (auto& c : samples_) {
+      for (auto& c : samples_) {  // in evaluation order, so a hold fed by a hold sees its new value
         if (!due(sample_time(c), t)) continue;
         EventContext ec(&frame_, &model_.blocks()[c.block].slots, &changed_);
-        model_.blocks()[c.block].block->on_sample_hit(c.sample, ec);
+        guarded(c.block, [&] { model_.blocks()[c.block].block->on_sample_hit(c.sample, ec); });
+        mark_handled(c.block, handled_);
         ++c.k;
         ++result_.stats.sample_hits;
         sampled = true;
-      }
-      if (sampled) {
         changed_ = true;
         eval_outputs(true);
       }
@@ -352,7 +364,8 @@ class Run final : public OdeSystem {
       const FlatBlock& fb = model_.blocks()[b];
       EventContext ec(&frame_, &fb.slots, &changed_);
       const bool rising = root_flags_[i] > 0;
-      fb.block->on_zero_crossing(z, rising, ec);
+      guarded(b, [&] { fb.block->on_zero_crossing(z, rising, ec); });
+      mark_handled(b, handled_);
       ++result_.stats.zero_crossings;
       add_event(t, b,
                 "zero crossing \"" + fb.block->zero_crossings()[z].name + "\" (" +
@@ -360,6 +373,81 @@ class Run final : public OdeSystem {
       any = true;
     }
     if (any) eval_outputs(true);
+    return any;
+  }
+
+  // Runs f (an event handler of block b), naming the block in any error it throws.
+  template <class F>
+  void guarded(int b, F&& f) {
+    try {
+      f();
+    } catch (Error& e) {
+      e.add_context(describe_block(model_.blocks()[b].path, model_.blocks()[b].type));
+      throw;
+    }
+  }
+
+  void eval_zero_crossings(std::vector<double>& g) {
+    for (int b : model_.zc_blocks()) {
+      const FlatBlock& fb = model_.blocks()[b];
+      fb.block->calc_zero_crossings(contexts_[b], g.data() + fb.zc_offset);
+    }
+  }
+
+  // A block whose handler ran changes its own zero-crossing functions (modes): those changes
+  // are not crossings.
+  void mark_handled(int b, std::vector<char>& marks) const {
+    const FlatBlock& fb = model_.blocks()[b];
+    const auto n = static_cast<int>(fb.block->zero_crossings().size());
+    std::fill(marks.begin() + fb.zc_offset, marks.begin() + fb.zc_offset + n, 1);
+  }
+
+  // Events make inputs jump; a zero-crossing function that jumped across zero with them was not
+  // seen by CVODE's root finder. Fire those crossings too (respecting their directions), until
+  // nothing changes, as Simulink's mode update after a major step does.
+  void propagate_jumps(double t) {
+    std::vector<char> next(handled_.size());
+    for (int round = 0; round <= opt_.max_consecutive_events; ++round) {
+      eval_zero_crossings(zc_after_);
+      std::fill(next.begin(), next.end(), 0);
+      bool fired = false;
+      for (std::size_t i = 0; i < zc_owner_.size(); ++i) {
+        if (handled_[i]) continue;
+        const double g0 = zc_before_[i], g1 = zc_after_[i];
+        const bool rising = g0 < 0 && g1 >= 0, falling = g0 > 0 && g1 <= 0;
+        if (!rising && !falling) continue;
+        const auto [b, z] = zc_owner_[i];
+        const FlatBlock& fb = model_.blocks()[b];
+        const Crossing dir = fb.block->zero_crossings()[z].direction;
+        if ((dir == Crossing::Rising && !rising) || (dir == Crossing::Falling && !falling))
+          continue;
+        EventContext ec(&frame_, &fb.slots, &changed_);
+        guarded(b, [&] { fb.block->on_zero_crossing(z, rising, ec); });
+        mark_handled(b, next);
+        ++result_.stats.zero_crossings;
+        add_event(t, b,
+                  "zero crossing \"" + fb.block->zero_crossings()[z].name + "\" (" +
+                      (rising ? "rising" : "falling") + ", by a jump)");
+        eval_outputs(true);
+        fired = true;
+      }
+      if (!fired) return;
+      handled_.swap(next);
+      zc_before_.swap(zc_after_);
+    }
+    throw SolverError("zero crossings keep firing at t = " + fmt_time(t),
+                      "event handlers switch each other endlessly; add hysteresis", t);
+  }
+
+  // Everything that happens at one instant: roots found by CVODE, time events and sample hits
+  // due now, and the crossings they cause. Returns true when anything ran.
+  bool handle_events_at(double t, bool root) {
+    eval_zero_crossings(zc_before_);
+    std::fill(handled_.begin(), handled_.end(), 0);
+    bool any = false;
+    if (root) any = handle_zero_crossings(t);
+    if (any || due(next_event_time(), t)) any = handle_time_events(t) || any;
+    if (any && model_.num_zero_crossings() > 0) propagate_jumps(t);
     return any;
   }
 
@@ -429,6 +517,8 @@ class Run final : public OdeSystem {
   std::vector<int> event_blocks_;
   std::vector<std::pair<int, int>> zc_owner_;
   std::vector<int> root_flags_;
+  std::vector<double> zc_before_, zc_after_;  // zero-crossing functions around an event
+  std::vector<char> handled_;                 // crossings already handled at this instant
   std::vector<Logged> logged_;
   std::vector<double> grid_;
   std::size_t next_grid_ = 0;
@@ -485,7 +575,7 @@ void Run::loop() {
   while (t < t_end) {
     if (due(next_event_time(), t)) {  // scheduled "now" by a handler of another event
       changed_ = false;
-      handle_time_events(t);
+      handle_events_at(t, false);
       guard_chattering(t);
       run_step_hooks();
       integ_->reinit(t, x_.data());
@@ -519,14 +609,12 @@ void Run::loop() {
     run_step_hooks();
 
     changed_ = false;
+    const bool root = outcome == CvodeIntegrator::Outcome::Root;
+    const bool stop = outcome == CvodeIntegrator::Outcome::StopTime;  // also at t_end
     bool event = false;
-    if (outcome == CvodeIntegrator::Outcome::Root) {
+    if (root || stop || due(next_event_time(), t_new)) {
       if (opt_.log_events) record(t_new);
-      event = handle_zero_crossings(t_new);
-    }
-    if (outcome == CvodeIntegrator::Outcome::StopTime) {  // sample hits at t_end count too
-      if (opt_.log_events) record(t_new);
-      event = handle_time_events(t_new) || event;
+      event = handle_events_at(t_new, root);
     }
     if (event) {
       stalled_ = 0;

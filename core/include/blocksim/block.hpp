@@ -97,7 +97,7 @@ class Block {
   virtual void initialize(EventContext& ctx) const;
   // Called at the start, after every accepted solver step and again after every event (so a
   // jump appears as two calls at the same time), only when the block asked for it. It may change
-  // its Work only. next_time_event() must depend on time, discrete states and Work only.
+  // its Work only. next_time_event() is asked at accepted points, where inputs are current.
   virtual void on_step_accepted(const Context& ctx, Work& work) const;
   // Per-run storage; nullptr when the block needs none.
   virtual std::unique_ptr<Work> make_work() const;

@@ -12,7 +12,7 @@
 //
 // | ports   | inputs: x, x_dot (optional); outputs: y, slope (from x), rate (from x, x_dot) |
 // | params  | coeffs = [1, 0] (y = x), descending powers; lower = -inf                      |
-// | states  | discrete: clamped (0/1), only when lower is finite                           |
+// | states  | discrete: clamped (0/1), only when lower is finite                            |
 //
 // QuadraticMap (quadratic_map.hpp) is the same block with y = a x^2 + b x + c.
 #pragma once

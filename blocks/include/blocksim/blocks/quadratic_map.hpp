@@ -10,8 +10,8 @@
 // zero crossing at a x^2 + b x + c = lower; this is Polynomial with coeffs = [a, b, c] (same code).
 //
 // | ports   | inputs: x, x_dot (optional); outputs: y, slope (from x), rate (from x, x_dot) |
-// | params  | a = 1.374, b = -5.138, c = 2.778 (eq. 24); lower = -inf                      |
-// | states  | discrete: clamped (0/1), only when lower is finite                           |
+// | params  | a = 1.374, b = -5.138, c = 2.778 (eq. 24); lower = -inf                       |
+// | states  | discrete: clamped (0/1), only when lower is finite                            |
 #pragma once
 
 #include "blocksim/blocks/polynomial.hpp"

@@ -1,0 +1,43 @@
+// UnitDelay: the input one sample ago, y[k] = u[k-1].
+//
+//   y(t) = u(t_k-1)  for t_k <= t < t_k+1 (k >= 1),  t_k = offset + k sample_time,
+//   y(t) = initial   for t < t_1.
+//
+// At each hit the output takes the value stored at the previous hit, then the input is stored.
+// y never reads u at the same instant (no direct feedthrough), so a UnitDelay breaks algebraic
+// loops. The stored value is u(t_k) as it is after every block's hit at t_k (see "Sampled blocks"
+// in blocks/src/support.hpp), so in a loop it sees the loop's response to its new output.
+//
+// | ports   | inputs: u (width); outputs: y (width, no feedthrough)                      |
+// | params  | sample_time [s] (> 0, required), offset [s] = 0 (>= 0), initial = 0; width = 1 |
+// | states  | discrete: output (width), stored input (width), time of the last hit,        |
+// |         | re-captures at that hit                                                      |
+#pragma once
+
+#include "blocksim/block.hpp"
+#include "blocksim/params.hpp"
+
+namespace blocksim {
+
+class UnitDelay : public Block {
+ public:
+  static constexpr const char* kType = "UnitDelay";
+  static constexpr const char* kDoc = "Unit delay: y[k] = u[k-1], sampled every sample_time.";
+  struct Params {
+    double sample_time = 0.0;
+    double offset = 0.0;
+    double initial = 0.0;
+    int width = 1;
+  };
+  static const ParamTable<Params>& param_table();
+  explicit UnitDelay(const Params& p);
+  void calc_output(const Context& ctx, int port, double* y) const override;
+  void on_sample_hit(int sample, EventContext& ctx) const override;
+  double next_time_event(const Context& ctx) const override;
+  void on_time_event(EventContext& ctx) const override;
+
+ private:
+  int width_;
+};
+
+}  // namespace blocksim

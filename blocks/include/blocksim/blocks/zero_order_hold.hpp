@@ -1,0 +1,42 @@
+// ZeroOrderHold: samples u every sample_time (from offset on) and holds it.
+//
+//   y(t) = u(t_k)   for t_k <= t < t_k+1,  t_k = offset + k sample_time,
+//   y(t) = initial  before the first hit.
+//
+// y reads only the held value, so between hits it does not feed through from u; at a hit it takes
+// the value u(t_k), including the new value of another block sampled at the same instant (see
+// "Sampled blocks" in blocks/src/support.hpp). A hold in a loop with no other delay is an
+// algebraic loop at the hits and stops the run; use a UnitDelay there.
+//
+// | ports   | inputs: u (width); outputs: y (width, no feedthrough)                      |
+// | params  | sample_time [s] (> 0, required), offset [s] = 0 (>= 0), initial = 0; width = 1 |
+// | states  | discrete: held value (width), time of the last hit, re-captures at that hit   |
+#pragma once
+
+#include "blocksim/block.hpp"
+#include "blocksim/params.hpp"
+
+namespace blocksim {
+
+class ZeroOrderHold : public Block {
+ public:
+  static constexpr const char* kType = "ZeroOrderHold";
+  static constexpr const char* kDoc = "Zero-order hold: samples u every sample_time and holds it.";
+  struct Params {
+    double sample_time = 0.0;
+    double offset = 0.0;
+    double initial = 0.0;
+    int width = 1;
+  };
+  static const ParamTable<Params>& param_table();
+  explicit ZeroOrderHold(const Params& p);
+  void calc_output(const Context& ctx, int port, double* y) const override;
+  void on_sample_hit(int sample, EventContext& ctx) const override;
+  double next_time_event(const Context& ctx) const override;
+  void on_time_event(EventContext& ctx) const override;
+
+ private:
+  int width_;
+};
+
+}  // namespace blocksim

@@ -1,0 +1,30 @@
+#include "blocksim/blocks/demux.hpp"
+
+#include "support.hpp"
+
+namespace blocksim {
+
+const ParamTable<Demux::Params>& Demux::param_table() {
+  static const auto t = ParamTable<Params>().vector("widths", &Params::widths, "",
+                                                    "width of each output, in port order",
+                                                    check::range(1, support::kMaxWidth));
+  return t;
+}
+
+Demux::Demux(const Params& p) : widths_(support::parse_widths(p.widths)) {
+  int width = 0;
+  for (int w : widths_) {
+    offsets_.push_back(width);
+    width += w;
+  }
+  add_input("u", width);
+  for (std::size_t i = 0; i < widths_.size(); ++i)
+    add_output("y" + std::to_string(i + 1), widths_[i]);
+}
+
+void Demux::calc_output(const Context& ctx, int port, double* y) const {
+  const double* u = ctx.input(0) + offsets_[port];
+  for (int k = 0; k < widths_[port]; ++k) y[k] = u[k];
+}
+
+}  // namespace blocksim

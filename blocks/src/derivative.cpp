@@ -1,0 +1,45 @@
+#include "blocksim/blocks/derivative.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "support.hpp"
+
+namespace blocksim {
+
+const ParamTable<Derivative::Params>& Derivative::param_table() {
+  static const auto t =
+      ParamTable<Params>()
+          .number("tau", &Params::tau, "s", "filter time constant", check::positive())
+          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+  return t;
+}
+
+Derivative::Derivative(const Params& p) : inv_tau_(1.0 / p.tau), width_(p.width) {
+  if (!(p.tau > 0) || !std::isfinite(p.tau))
+    throw ParamError("tau", "must be > 0, got " + support::format_number(p.tau));
+  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
+  add_input("u", width_);
+  add_output("y", width_);
+  add_states(std::vector<double>(width_, 0.0));
+}
+
+void Derivative::calc_output(const Context& ctx, int, double* y) const {
+  const double* u = ctx.input(0);
+  const double* x = ctx.x();
+  for (int k = 0; k < width_; ++k) y[k] = (u[k] - x[k]) * inv_tau_;
+}
+
+void Derivative::calc_derivatives(const Context& ctx, double* dx) const {
+  const double* u = ctx.input(0);
+  const double* x = ctx.x();
+  for (int k = 0; k < width_; ++k) dx[k] = (u[k] - x[k]) * inv_tau_;
+}
+
+void Derivative::initialize(EventContext& ctx) const {
+  const double* u = ctx.input(0);
+  double* x = ctx.x_mut();
+  for (int k = 0; k < width_; ++k) x[k] = u[k];
+}
+
+}  // namespace blocksim

@@ -1,0 +1,30 @@
+#include "blocksim/blocks/mux.hpp"
+
+#include "support.hpp"
+
+namespace blocksim {
+
+const ParamTable<Mux::Params>& Mux::param_table() {
+  static const auto t = ParamTable<Params>().vector("widths", &Params::widths, "",
+                                                    "width of each input, in port order",
+                                                    check::range(1, support::kMaxWidth));
+  return t;
+}
+
+Mux::Mux(const Params& p) : widths_(support::parse_widths(p.widths)) {
+  int width = 0;
+  for (std::size_t i = 0; i < widths_.size(); ++i) {
+    add_input("u" + std::to_string(i + 1), widths_[i]);
+    width += widths_[i];
+  }
+  add_output("y", width);
+}
+
+void Mux::calc_output(const Context& ctx, int, double* y) const {
+  for (std::size_t i = 0; i < widths_.size(); ++i) {
+    const double* u = ctx.input(static_cast<int>(i));
+    for (int k = 0; k < widths_[i]; ++k) *y++ = u[k];
+  }
+}
+
+}  // namespace blocksim

@@ -1,0 +1,40 @@
+#include "blocksim/blocks/product.hpp"
+
+namespace blocksim {
+
+const ParamTable<Product::Params>& Product::param_table() {
+  static const auto t =
+      ParamTable<Params>()
+          .string("ops", &Params::ops, "one '*' (multiply) or '/' (divide) per input")
+          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+  return t;
+}
+
+Product::Product(const Params& p) : width_(p.width) {
+  for (char c : p.ops) {
+    if (c == '|' || c == ' ') continue;
+    if (c != '*' && c != '/')
+      throw ParamError("ops", std::string("unexpected character '") + c + "'",
+                       "use only '*', '/' and '|', e.g. \"**/\" for u1 * u2 / u3");
+    divide_.push_back(c == '/' ? 1 : 0);
+  }
+  if (divide_.empty()) throw ParamError("ops", "needs at least one '*' or '/'");
+  if (divide_.size() > 64) throw ParamError("ops", "at most 64 inputs");
+  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
+  for (std::size_t i = 0; i < divide_.size(); ++i) add_input("u" + std::to_string(i + 1), width_);
+  add_output("y", width_);
+}
+
+void Product::calc_output(const Context& ctx, int, double* y) const {
+  for (int k = 0; k < width_; ++k) y[k] = 1.0;
+  for (std::size_t i = 0; i < divide_.size(); ++i) {
+    const double* u = ctx.input(static_cast<int>(i));
+    if (divide_[i]) {
+      for (int k = 0; k < width_; ++k) y[k] /= u[k];
+    } else {
+      for (int k = 0; k < width_; ++k) y[k] *= u[k];
+    }
+  }
+}
+
+}  // namespace blocksim

@@ -1,0 +1,24 @@
+#include "blocksim/blocks/recorder.hpp"
+
+#include <string>
+
+namespace blocksim {
+
+const ParamTable<Recorder::Params>& Recorder::param_table() {
+  static const auto t =
+      ParamTable<Params>().integer("width", &Params::width, "", "signal width", check::at_least(1));
+  return t;
+}
+
+Recorder::Recorder(const Params& p) : width_(p.width) {
+  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
+  add_input("u", width_);
+  add_output("y", width_);
+}
+
+void Recorder::calc_output(const Context& ctx, int, double* y) const {
+  const double* u = ctx.input(0);
+  for (int k = 0; k < width_; ++k) y[k] = u[k];
+}
+
+}  // namespace blocksim

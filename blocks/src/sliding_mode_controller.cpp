@@ -1,0 +1,136 @@
+#include "blocksim/blocks/sliding_mode_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace blocksim {
+
+namespace {
+// Relative hysteresis of the ideal sign's switching function (see the header).
+constexpr double kHysteresis = 1e-14;
+}  // namespace
+
+// --- SlidingModeBase ---
+
+SlidingModeBase::SlidingModeBase(double boundary) : boundary_(boundary) {
+  if (ideal()) {
+    add_discrete_states({1.0});
+    add_zero_crossing("sign");
+  } else {
+    add_zero_crossing("layer_upper");
+    add_zero_crossing("layer_lower");
+  }
+}
+
+double SlidingModeBase::switching(const Context& ctx, double s) const {
+  if (ideal()) return ctx.xd()[0];
+  return std::clamp(s / boundary_, -1.0, 1.0);
+}
+
+void SlidingModeBase::init_switching(EventContext& ctx, double s) const {
+  if (ideal()) ctx.xd_mut()[0] = s >= 0.0 ? 1.0 : -1.0;
+}
+
+void SlidingModeBase::calc_zero_crossings(const Context& ctx, double* g) const {
+  const Surface sf = surface(ctx);
+  if (ideal()) {
+    g[0] = sf.s + ctx.xd()[0] * kHysteresis * sf.scale;
+  } else {
+    g[0] = sf.s - boundary_;
+    g[1] = sf.s + boundary_;
+  }
+}
+
+void SlidingModeBase::on_zero_crossing(int, bool rising, EventContext& ctx) const {
+  // sat() is evaluated from S itself; its corner crossings only stop and restart the solver.
+  if (ideal()) ctx.xd_mut()[0] = rising ? 1.0 : -1.0;
+}
+
+// --- SlidingModeController ---
+
+const ParamTable<SlidingModeController::Params>& SlidingModeController::param_table() {
+  static const auto t =
+      ParamTable<Params>()
+          .number("w_n", &Params::w_n, "rad/s", "natural frequency of the inner loop model (2)",
+                  check::positive())
+          .required()
+          .number("zeta", &Params::zeta, "", "damping ratio of the inner loop model (2)",
+                  check::nonnegative())
+          .required()
+          .number("lambda", &Params::lambda, "1/s", "slope of the sliding line S = e' + lambda e",
+                  check::positive())
+          .required()
+          .number("rho", &Params::rho, "", "switching gain, an upper bound of |v| (units of u)",
+                  check::nonnegative())
+          .number("boundary", &Params::boundary, "",
+                  "boundary layer width in S (0: ideal sign, chatters)", check::nonnegative())
+          .number("tau", &Params::tau, "s",
+                  "time constant of the filtered derivative of y (used when y_dot is unconnected)",
+                  check::positive());
+  return t;
+}
+
+SlidingModeController::SlidingModeController(const Params& p)
+    : SlidingModeBase(p.boundary),
+      p_(p),
+      k_edot_((2.0 * p.zeta * p.w_n - p.lambda) / (p.w_n * p.w_n)) {
+  add_input("y_ref");
+  add_input("y");
+  add_input("y_dot", 1, true);
+  add_input("yref_dot", 1, true);
+  add_input("yref_ddot", 1, true);
+  add_output("u", 1, Feedthrough::all());
+  add_output("S", 1, Feedthrough::inputs({kYRef, kY, kYDot, kYRefDot}));
+  add_output("e", 1, Feedthrough::inputs({kYRef, kY}));
+  add_output("e_dot", 1, Feedthrough::inputs({kY, kYDot, kYRefDot}));
+  add_states({0.0});  // z of the derivative filter; set to y(t0) in initialize()
+}
+
+SlidingModeController::Errors SlidingModeController::errors(const Context& ctx) const {
+  const double y = ctx.in(kY), z = ctx.x()[0];
+  const double y_dot = ctx.connected(kYDot) ? ctx.in(kYDot) : (y - z) / p_.tau;
+  const double y_ref = ctx.in(kYRef), yref_dot = ctx.in(kYRefDot);
+  Errors r;
+  r.e = y_ref - y;
+  r.e_dot = yref_dot - y_dot;
+  r.s = r.e_dot + p_.lambda * r.e;
+  return r;
+}
+
+SlidingModeBase::Surface SlidingModeController::surface(const Context& ctx) const {
+  const Errors r = errors(ctx);
+  return {r.s, std::fabs(r.e_dot) + p_.lambda * std::fabs(r.e)};
+}
+
+void SlidingModeController::calc_output(const Context& ctx, int port, double* y) const {
+  const Errors r = errors(ctx);
+  switch (port) {
+    case kU: {
+      const double w2 = p_.w_n * p_.w_n;
+      const double phi_ref =
+          (ctx.in(kYRefDDot) + 2.0 * p_.zeta * p_.w_n * ctx.in(kYRefDot) + w2 * ctx.in(kYRef)) / w2;
+      y[0] = phi_ref - k_edot_ * r.e_dot - r.e + p_.rho * switching(ctx, r.s);
+      break;
+    }
+    case kS:
+      y[0] = r.s;
+      break;
+    case kE:
+      y[0] = r.e;
+      break;
+    default:
+      y[0] = r.e_dot;
+  }
+}
+
+void SlidingModeController::calc_derivatives(const Context& ctx, double* dx) const {
+  const double y = ctx.in(kY), z = ctx.x()[0];
+  dx[0] = ctx.connected(kYDot) ? 0.0 : (y - z) / p_.tau;
+}
+
+void SlidingModeController::initialize(EventContext& ctx) const {
+  ctx.x_mut()[0] = ctx.in(kY);
+  init_switching(ctx, errors(ctx).s);
+}
+
+}  // namespace blocksim
