@@ -18,8 +18,9 @@ cmake --build build-asan -j"$(nproc)" --target blocksim_tests
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
 
-echo "== Python tests"
-.venv/bin/python -m pytest -q tests/python
+echo "== Python package (pip install ., scikit-build-core) and tests"
+.venv/bin/python -m pip install -q .
+MPLBACKEND=Agg .venv/bin/python -m pytest -q tests/python
 
 echo "== examples"
 mkdir -p out
@@ -27,3 +28,4 @@ mkdir -p out
 
 echo "== benchmark (informational, never an assertion)"
 ./build/benchmarks/bench_dc_motor 21
+.venv/bin/python benchmarks/python_overhead.py 21

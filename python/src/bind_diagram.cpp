@@ -57,7 +57,12 @@ void bind_diagram(py::module_& m) {
           [](Diagram& d, const std::string& name, std::shared_ptr<Block> block,
              const std::string& type) { d.add_block(name, std::move(block), type); },
           py::arg("name"), py::arg("block"), py::arg("type") = "Python")
-      .def("add_subsystem", &Diagram::add_subsystem, py::arg("name"), py::arg("diagram"))
+      .def(
+          "add_subsystem",
+          [](Diagram& d, const std::string& name, const Diagram& inner) {
+            d.add_subsystem(name, inner);
+          },
+          py::arg("name"), py::arg("diagram"))
       .def("connect", py::overload_cast<const std::string&, const std::string&>(&Diagram::connect),
            py::arg("src"), py::arg("dst"))
       .def("block_names",
