@@ -22,6 +22,9 @@ echo "== Python package (pip install ., scikit-build-core) and tests"
 .venv/bin/python -m pip install -q .
 MPLBACKEND=Agg .venv/bin/python -m pytest -q tests/python
 
+echo "== installed package: out-of-tree custom block (program + plugin)"
+bash .ci/consumer-test.sh
+
 echo "== examples"
 mkdir -p out
 ./build/examples/dc_motor_example out/dc_motor.csv
@@ -29,3 +32,4 @@ mkdir -p out
 echo "== benchmark (informational, never an assertion)"
 ./build/benchmarks/bench_dc_motor 21
 .venv/bin/python benchmarks/python_overhead.py 21
+./build/benchmarks/bench_custom_block 51

@@ -3,3 +3,10 @@ add_executable(bench_dc_motor dc_motor_bench.cpp handwritten_dc_motor.cpp)
 target_link_libraries(bench_dc_motor PRIVATE blocksim SUNDIALS::cvode SUNDIALS::nvecserial
                       SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense blocksim_warnings)
 target_include_directories(bench_dc_motor PRIVATE ${PROJECT_SOURCE_DIR}/examples)
+
+if(TARGET test_good_plugin)  # the plugin side of the comparison comes from tests/plugins
+  add_executable(bench_custom_block custom_block_bench.cpp)
+  target_link_libraries(bench_custom_block PRIVATE blocksim blocksim_warnings)
+  add_dependencies(bench_custom_block test_good_plugin)
+  target_compile_definitions(bench_custom_block PRIVATE TEST_GOOD_PLUGIN="$<TARGET_FILE:test_good_plugin>")
+endif()

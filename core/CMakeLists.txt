@@ -15,6 +15,7 @@ add_library(blocksim SHARED
   src/diagram_loader.cpp
   src/diagram_saver.cpp
   src/describe.cpp
+  src/plugin.cpp
 )
 add_library(blocksim::blocksim ALIAS blocksim)
 target_include_directories(blocksim PUBLIC
@@ -24,9 +25,33 @@ target_include_directories(blocksim PUBLIC
 target_link_libraries(blocksim
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-          muparser::muparser blocksim_warnings)
+          muparser::muparser ${CMAKE_DL_LIBS} blocksim_warnings)
 set_target_properties(blocksim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
+include(GNUInstallDirs)
 add_executable(blocksim_cli cli/main.cpp)
 set_target_properties(blocksim_cli PROPERTIES OUTPUT_NAME blocksim)
 target_link_libraries(blocksim_cli PRIVATE blocksim CLI11::CLI11 blocksim_warnings)
+set_target_properties(blocksim_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# Installation: headers, library, CLI and the CMake package (not inside a Python wheel, where
+# python/CMakeLists.txt installs the library next to the module instead).
+if(NOT SKBUILD)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS blocksim EXPORT blocksimTargets
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS blocksim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY include/ ${PROJECT_SOURCE_DIR}/blocks/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/blocksim)
+  install(EXPORT blocksimTargets NAMESPACE blocksim:: DESTINATION ${config_dir})
+  configure_package_config_file(cmake/blocksimConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/blocksimConfig.cmake INSTALL_DESTINATION ${config_dir})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/blocksimConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/blocksimConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/blocksimConfigVersion.cmake
+                cmake/blocksimPlugin.cmake
+          DESTINATION ${config_dir})
+endif()

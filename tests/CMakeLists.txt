@@ -6,3 +6,13 @@ target_compile_definitions(blocksim_tests PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT
 target_include_directories(blocksim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
 include(GoogleTest)
 gtest_discover_tests(blocksim_tests DISCOVERY_TIMEOUT 60)
+
+# Test plugins for the plugin loader's success and error paths.
+foreach(p good clash abi no_entry)
+  add_library(test_${p}_plugin MODULE plugins/${p}_plugin.cpp)
+  target_link_libraries(test_${p}_plugin PRIVATE blocksim)
+  set_target_properties(test_${p}_plugin PROPERTIES CXX_VISIBILITY_PRESET hidden)
+  add_dependencies(blocksim_tests test_${p}_plugin)
+  string(TOUPPER ${p} P)
+  target_compile_definitions(blocksim_tests PRIVATE TEST_${P}_PLUGIN="$<TARGET_FILE:test_${p}_plugin>")
+endforeach()

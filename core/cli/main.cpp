@@ -14,6 +14,7 @@
 #include "blocksim/describe.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/plugin.hpp"
 #include "blocksim/simulator.hpp"
 
 namespace {
@@ -75,6 +76,8 @@ int run(const std::string& file, const std::vector<std::string>& sets, double t_
 int main(int argc, char** argv) {
   CLI::App app{"blocksim: block-diagram simulation with SUNDIALS CVODE"};
   app.require_subcommand(1);
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins, "load block types from a plugin library (repeatable)");
 
   std::string file, out;
   std::vector<std::string> sets, log, files;
@@ -110,6 +113,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    for (const auto& p : plugins) load_plugin(p);
     if (*run_cmd) return run(file, sets, t_end, out, log, quiet);
     if (*validate_cmd) {
       int status = kOk;

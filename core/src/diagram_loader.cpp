@@ -5,6 +5,7 @@
 
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/model.hpp"
+#include "blocksim/plugin.hpp"
 #include "expressions.hpp"
 #include "suggest.hpp"
 
@@ -163,10 +164,16 @@ class Loader {
         problem("/plugins", "must be an array of library paths", "");
       } else {
         for (std::size_t i = 0; i < pl.size(); ++i) {
-          if (!pl[i].is_string())
+          if (!pl[i].is_string()) {
             problem("/plugins/" + std::to_string(i), "must be a path string", "");
-          else
-            out.plugins.push_back(join_path(base_dir, pl[i]));
+            continue;
+          }
+          out.plugins.push_back(join_path(base_dir, pl[i]));
+          try {  // before the blocks, which may use its types
+            load_plugin(out.plugins.back());
+          } catch (const Error& e) {
+            problem("/plugins/" + std::to_string(i), e.what(), "");
+          }
         }
       }
     }

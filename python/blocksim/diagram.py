@@ -25,6 +25,7 @@ class Diagram:
         self.options: dict[str, Any] = _core.default_options()
         self.description = description
         self.parameters: dict[str, Any] = {}
+        self.metadata: Any = None  # the file's free "metadata" (layout, figure panels, ...)
         self._source: tuple | None = None  # (kind, payload, base_dir) when loaded
         self._python_blocks: dict[str, Any] = {}
 
@@ -156,5 +157,6 @@ def load(source: str | os.PathLike | Mapping, overrides: Mapping[str, Any] | Non
     d._d = core
     d.options = options
     d.parameters = info["parameters"]
+    d.metadata = info["metadata"]
     d._source = (kind, payload, base_dir)
     return d

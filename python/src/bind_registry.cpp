@@ -2,6 +2,7 @@
 
 #include "bindings.hpp"
 #include "blocksim/describe.hpp"
+#include "blocksim/plugin.hpp"
 #include "blocksim/registry.hpp"
 
 namespace blocksim::python {
@@ -29,6 +30,8 @@ void bind_registry(py::module_& m) {
         return out;
       },
       py::arg("type"), "the parameter table of a block type");
+  m.def("load_plugin", &load_plugin, py::arg("path"),
+        "load block types from a plugin library (see docs/custom-blocks.md)");
   m.def("json_schema", [] { return from_json(diagram_json_schema(default_registry())); });
 }
 

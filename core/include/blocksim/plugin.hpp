@@ -1,0 +1,40 @@
+// Plugins: shared libraries that add block types, loaded at run time from a diagram's
+// "plugins" list, `blocksim run --plugin`, or `blocksim.load_plugin()` in Python.
+//
+// A plugin defines one versioned entry point (use the macro, or blocksim_add_plugin() in CMake):
+//
+//   BLOCKSIM_PLUGIN(registry) {
+//     registry.add<RateLimitedLag>();
+//   }
+//
+// The loader checks the plugin's ABI version against its own and refuses a mismatch. Plugins
+// are never unloaded: their blocks' code and vtables live in the library.
+#pragma once
+
+#include <string>
+
+#include "blocksim/registry.hpp"
+
+// Bumped whenever Block, Context, Registry or the parameter tables change layout or virtuals.
+#define BLOCKSIM_PLUGIN_ABI 1
+
+#define BLOCKSIM_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))
+
+// Defines the entry points: `blocksim_plugin_abi_v1()` reports the ABI the plugin was built
+// against and `blocksim_plugin_register_v1(Registry&)` adds its block types.
+#define BLOCKSIM_PLUGIN(registry_name)                                                    \
+  BLOCKSIM_PLUGIN_EXPORT int blocksim_plugin_abi_v1() { return BLOCKSIM_PLUGIN_ABI; }     \
+  static void blocksim_plugin_body(blocksim::Registry& registry_name);                    \
+  BLOCKSIM_PLUGIN_EXPORT void blocksim_plugin_register_v1(blocksim::Registry* registry) { \
+    blocksim_plugin_body(*registry);                                                      \
+  }                                                                                       \
+  static void blocksim_plugin_body(blocksim::Registry& registry_name)
+
+namespace blocksim {
+
+// Loads `path` into the default registry (once per library; later calls return at once).
+// Throws Error for a missing file, a library without the entry points, an ABI mismatch, or a
+// block type that clashes with one already registered.
+void load_plugin(const std::string& path);
+
+}  // namespace blocksim
