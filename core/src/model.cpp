@@ -23,6 +23,10 @@ class Flattener {
   std::map<std::string, int> index;  // path -> flat block
   // For each flat block and input port: its driver (if any), and a readable name of the input.
   std::vector<std::vector<std::optional<FlatPort>>> drivers;
+  // Inputs fed (through any nesting) by an Inport that nothing drives: the Inport's name.
+  std::map<std::pair<int, int>, std::string> undriven;
+  // "sub.out" and "a/sub.out" names of subsystem outputs -> the flat output behind them.
+  std::vector<std::pair<std::string, FlatPort>> aliases;
 
   void flatten(const Diagram& d, const std::string& prefix,
                const std::vector<std::optional<FlatPort>>& inport_sources) {
@@ -46,6 +50,16 @@ class Flattener {
       if (dst.subsystem || dst.type == "Outport") continue;  // resolved from the other side
       const int b = index.at(prefix + c.to.block);
       drivers[b][c.to.port] = resolve(d, prefix, inport_sources, c.from);
+      const BlockEntry& src = d.entry(c.from.block);
+      if (!drivers[b][c.to.port] && src.type == "Inport")
+        undriven[{b, c.to.port}] = prefix + src.name;
+    }
+    for (const auto& e : d.entries()) {  // subsystem outputs under their own names
+      if (!e.subsystem) continue;
+      const auto outs = e.subsystem->outports();
+      for (std::size_t i = 0; i < outs.size(); ++i)
+        if (auto src = resolve(d, prefix, inport_sources, {e.name, static_cast<int>(i)}))
+          aliases.push_back({prefix + e.name + "." + outs[i], *src});
     }
   }
 
@@ -134,10 +148,17 @@ Model::Model(const Diagram& diagram) {
     num_zc_ += static_cast<int>(blk.zero_crossings().size());
     for (std::size_t i = 0; i < blk.inputs().size(); ++i) {
       const auto& drv = f.drivers[b][i];
-      if (!drv && !blk.inputs()[i].optional)
+      if (!drv && !blk.inputs()[i].optional) {
+        const auto via = f.undriven.find({b, static_cast<int>(i)});
+        if (via != f.undriven.end())
+          throw DiagramError("input " + in_name(blocks_, b, static_cast<int>(i)) +
+                                 " is fed by Inport \"" + via->second + "\", which nothing drives",
+                             "this diagram is a subsystem: use it as a block in a diagram that "
+                             "connects its inputs");
         throw DiagramError(
             "input " + in_name(blocks_, b, static_cast<int>(i)) + " is not connected",
             "connect it, or feed it from a Constant block");
+      }
       fb.slots.input_offsets.push_back(drv ? blocks_[drv->block].slots.output_offsets[drv->port]
                                            : zero_slot);
       fb.slots.input_widths.push_back(blk.inputs()[i].width);
@@ -174,6 +195,11 @@ Model::Model(const Diagram& diagram) {
     for (auto [m, via] : succ[n])
       if (--indegree[m] == 0) ready.push_back(m);
   }
+  for (const auto& [name, port] : f.aliases) {
+    SignalInfo s = signals_[node_of[port.block][port.port]];
+    s.name = name;
+    aliases_.push_back(std::move(s));
+  }
   if (static_cast<int>(schedule_.size()) == nn) return;
 
   // An algebraic loop: walk predecessors among the unscheduled nodes until one repeats.
@@ -208,6 +234,8 @@ Model::Model(const Diagram& diagram) {
 
 const SignalInfo* Model::find_signal(const std::string& name) const {
   for (const auto& s : signals_)
+    if (s.name == name) return &s;
+  for (const auto& s : aliases_)
     if (s.name == name) return &s;
   return nullptr;
 }

@@ -74,7 +74,23 @@ TEST(Subsystem, NestedSubsystemFlattens) {
 TEST(Subsystem, UndrivenSubsystemInputNamesTheInnerPort) {
   Diagram d;
   d.add_subsystem("lag1", lag(1.0));
-  EXPECT_THROW_MSG(Model m(d), DiagramError, "input lag1/e.u1 is not connected");
+  EXPECT_THROW_MSG(Model m(d), DiagramError,
+                   "input lag1/e.u1 is fed by Inport \"lag1/u\", which nothing drives");
+  EXPECT_THROW_MSG(Model m(lag(1.0)), DiagramError, "input e.u1 is fed by Inport \"u\"",
+                   "this diagram is a subsystem");
+}
+
+TEST(Subsystem, OutputsCanBeLoggedByTheirOwnNames) {
+  Diagram d;
+  d.add("Step", "r", {{"time", 0.0}});
+  d.add_subsystem("lag1", lag(1.0));
+  d.connect("r.y", "lag1.u");
+  SimOptions opt;
+  opt.t_end = 1.0;
+  opt.output_step = 0.5;
+  opt.log = {"lag1.y", "lag1/x.y"};
+  const Result r = simulate(d, opt);
+  EXPECT_EQ(r.column("lag1.y"), r.column("lag1/x.y"));
 }
 
 TEST(Subsystem, WidthOfSubsystemPortsIsChecked) {

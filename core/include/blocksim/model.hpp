@@ -44,8 +44,10 @@ class Model {
   const std::vector<FlatBlock>& blocks() const { return blocks_; }
   const std::vector<OutputEval>& schedule() const { return schedule_; }
   const std::vector<SignalInfo>& signals() const { return signals_; }
-  const SignalInfo* find_signal(const std::string& name) const;  // nullptr when unknown
-  int find_block(const std::string& path) const;                 // -1 when unknown
+  // A signal by "block.port", including a subsystem's outputs by their own names ("sub.y",
+  // an alias of the inner output that drives it); nullptr when unknown.
+  const SignalInfo* find_signal(const std::string& name) const;
+  int find_block(const std::string& path) const;  // -1 when unknown
 
   int num_states() const { return num_states_; }
   int num_discrete_states() const { return num_discrete_; }
@@ -63,6 +65,7 @@ class Model {
   std::vector<FlatBlock> blocks_;
   std::vector<OutputEval> schedule_;
   std::vector<SignalInfo> signals_;
+  std::vector<SignalInfo> aliases_;  // subsystem outputs
   std::vector<int> state_blocks_, zc_blocks_, hook_blocks_;
   int num_states_ = 0, num_discrete_ = 0, num_zc_ = 0, signal_size_ = 0;
 };
