@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Sets everything up, then runs the main job. Until the paper reproduction lands (issue 6) this
-# is the paper's DC-motor PI position loop (Section 3), written to out/dc_motor.csv.
+# Sets everything up, then runs the main job: the paper reproduction (python -m blocksim.paper),
+# which writes figures and report.md to out/paper/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash .ci/setup.sh
-mkdir -p out
-./build/examples/dc_motor_example out/dc_motor.csv
+echo "== Python package (pip install .)"
+.venv/bin/python -m pip install -q .
+echo "== paper reproduction"
+MPLBACKEND=Agg .venv/bin/python -m blocksim.paper --out out/paper
+echo "report: out/paper/report.md"

@@ -15,6 +15,7 @@ add_library(blocksim SHARED
   src/diagram_loader.cpp
   src/diagram_saver.cpp
   src/describe.cpp
+  src/control_design.cpp
   src/plugin.cpp
 )
 add_library(blocksim::blocksim ALIAS blocksim)

@@ -10,6 +10,7 @@ pybind11_add_module(_core
   src/bind_result.cpp
   src/bind_block.cpp
   src/bind_diagram.cpp
+  src/bind_design.cpp
   src/bind_registry.cpp)
 target_link_libraries(_core PRIVATE blocksim blocksim_warnings)
 # pybind11's own headers trip -Wshadow; keep our warnings on our code only.

@@ -26,6 +26,7 @@
 #include "blocksim/blocks/sliding_mode_controller.hpp"
 #include "blocksim/blocks/state_space.hpp"
 #include "blocksim/blocks/step.hpp"
+#include "blocksim/blocks/step_info.hpp"
 #include "blocksim/blocks/subsystem.hpp"
 #include "blocksim/blocks/sum.hpp"
 #include "blocksim/blocks/time_table.hpp"
@@ -72,6 +73,7 @@ void register_builtin_blocks(Registry& r) {
   r.add<DisturbanceSource>();
   r.add<SlidingModeController>();
   r.add<DelayRobustSMC>();
+  r.add<StepInfo>();
 }
 
 }  // namespace blocksim

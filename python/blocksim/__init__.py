@@ -23,3 +23,9 @@ __all__ = ["Block", "Context", "Diagram", "DiagramError", "Error", "Model", "Par
            "Result", "SolverError", "block_params", "block_types", "describe", "json_schema",
            "load", "load_plugin"]
 __version__ = "0.1.0"
+
+# Control-design tools (docs/design-tools.md).
+from .design import (deovershoot, design_delay_robust_smc, design_smc,  # noqa: E402
+                     fit_second_order, identify_from_overshoot, stepinfo)
+__all__ += ["deovershoot", "design_delay_robust_smc", "design_smc", "fit_second_order",
+            "identify_from_overshoot", "stepinfo"]

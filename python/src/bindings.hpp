@@ -17,6 +17,7 @@ void bind_errors(py::module_& m);
 void bind_result(py::module_& m);
 void bind_block(py::module_& m);
 void bind_diagram(py::module_& m);
+void bind_design(py::module_& m);
 void bind_registry(py::module_& m);
 
 }  // namespace blocksim::python

@@ -7,5 +7,6 @@ PYBIND11_MODULE(_core, m) {
   bind_result(m);
   bind_block(m);
   bind_diagram(m);
+  bind_design(m);
   bind_registry(m);
 }

@@ -1,0 +1,204 @@
+"""Control-design tools from Python (python/blocksim/design.py, python/src/bind_design.cpp):
+stepinfo against closed forms and against the CLI, eq. (3), the least-squares fit, the SMC
+designs, and deovershoot on the mass-spring-damper PID loop (also through the CLI)."""
+import json
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+import blocksim
+from conftest import ROOT
+
+MSD = ROOT / "diagrams" / "mass_spring_damper_pid.json"
+ZETA, WN = 0.114449, 188.32
+
+
+def second_order(zeta=ZETA, wn=WN, t_step=0.0):
+    """Step -> y'' = wn^2 (u - y) - 2 zeta wn y'; outputs y.y and ydot.y."""
+    d = blocksim.Diagram("second order")
+    d.add("Step", "ref", time=t_step)
+    d.add("Sum", "err", signs="+-")
+    d.add("Gain", "wn2", k=wn * wn)
+    d.add("Gain", "damp", k=2 * zeta * wn)
+    d.add("Sum", "acc", signs="+-")
+    d.add("Integrator", "ydot")
+    d.add("Integrator", "y")
+    d.connect("ref.y", "err.u1")
+    d.connect("y.y", "err.u2")
+    d.connect("err.y", "wn2.u")
+    d.connect("wn2.y", "acc.u1")
+    d.connect("ydot.y", "damp.u")
+    d.connect("damp.y", "acc.u2")
+    d.connect("acc.y", "ydot.u")
+    d.connect("ydot.y", "y.u")
+    return d
+
+
+def closed_form(t, zeta=ZETA, wn=WN, td=0.0):
+    tau = np.maximum(np.asarray(t, dtype=float) - td, 0.0)
+    b = math.sqrt(1 - zeta * zeta)
+    return 1 - np.exp(-zeta * wn * tau) * (np.cos(wn * b * tau) + zeta / b * np.sin(wn * b * tau))
+
+
+def bisect(f, a, b):
+    fa = f(a)
+    for _ in range(200):
+        m = 0.5 * (a + b)
+        if (f(m) > 0) == (fa > 0):
+            a, fa = m, f(m)
+        else:
+            b = m
+    return 0.5 * (a + b)
+
+
+# --- stepinfo ---
+
+def test_stepinfo_second_order_against_closed_form():
+    d = second_order(t_step=0.01)
+    m = blocksim.stepinfo(d, "y.y", final=1.0, t_step=0.01, derivative="ydot.y", t_end=0.3,
+                          dt=3e-3, rtol=1e-10, atol=1e-12)
+    b = math.sqrt(1 - ZETA ** 2)
+    mp, tp = math.exp(-ZETA * math.pi / b), math.pi / (WN * b)
+    t10 = bisect(lambda t: closed_form(t) - 0.1, 0, tp)
+    t90 = bisect(lambda t: closed_form(t) - 0.9, 0, tp)
+    assert m["overshoot"] == pytest.approx(mp, rel=1e-6)
+    assert m["overshoot_percent"] == pytest.approx(100 * mp, rel=1e-6)
+    assert m["t_peak"] == pytest.approx(tp, rel=1e-6)
+    assert m["rise_time"] == pytest.approx(t90 - t10, rel=1e-6)
+    assert m["undershoot"] == 0.0 and m["settled_2"] and m["t_end"] == pytest.approx(0.3)
+    assert "stepinfo" not in d.blocks  # the diagram itself is unchanged
+
+
+def test_stepinfo_first_order_rise_and_settling():
+    tau = 0.2
+    d = blocksim.Diagram()
+    d.add("Step", "ref", time=0.5, final=-2.0)
+    d.add("TransferFunction", "lag", num=[1], den=[tau, 1])
+    d.connect("ref.y", "lag.u")
+    m = blocksim.stepinfo(d, "lag.y", final=-2.0, t_step=0.5, t_end=4, dt=0.01, rtol=1e-10,
+                          atol=1e-12)
+    assert m["overshoot"] == 0.0
+    assert m["rise_time"] == pytest.approx(math.log(9) * tau, rel=1e-6)
+    assert m["settling_2"] == pytest.approx(math.log(50) * tau, rel=1e-6)
+    assert m["settling_5"] == pytest.approx(math.log(20) * tau, rel=1e-6)
+
+
+def test_stepinfo_agrees_with_the_cli(cli):
+    m = blocksim.stepinfo(str(MSD), "plant.y", final=0.1, t_step=0.5)
+    r = subprocess.run([cli, "stepinfo", str(MSD), "--signal", "plant.y", "--final", "0.1",
+                        "--json"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    c = json.loads(r.stdout)
+    assert c["t_step"] == 0.5  # from the diagram's only Step block
+    for k in ("overshoot", "t_peak", "rise_time", "settling_2", "settling_5", "steady_error"):
+        assert m[k] == pytest.approx(c[k], rel=1e-12, abs=1e-15), k
+
+
+def test_stepinfo_errors():
+    # (loading the copy reports it as a DiagramError naming the block and the parameter)
+    with pytest.raises(blocksim.Error, match="parameter \"final\": must differ from initial = 0"):
+        blocksim.stepinfo(str(MSD), "plant.y", final=0.0)
+    with pytest.raises(blocksim.DiagramError, match="plant"):
+        blocksim.stepinfo(str(MSD), "plant.nope", final=0.1)
+
+
+# --- identification ---
+
+def test_identify_from_overshoot_inverts_eq_3():
+    for zeta in (0.1, 0.4, 0.8):
+        b = math.sqrt(1 - zeta ** 2)
+        mp, tp = math.exp(-zeta * math.pi / b), 0.2 + math.pi / (10 * b)
+        m = blocksim.identify_from_overshoot(mp, tp, dead_time=0.2)
+        assert m["zeta"] == pytest.approx(zeta, rel=1e-12)
+        assert m["w_n"] == pytest.approx(10.0, rel=1e-12)
+        assert m["t_d"] == 0.2
+    with pytest.raises(blocksim.ParamError, match=r"\"overshoot\": must be in \(0, 1\)"):
+        blocksim.identify_from_overshoot(1.5, 0.1)
+
+
+def test_fit_second_order_recovers_a_delayed_model_from_numpy_samples():
+    t = np.linspace(0, 4, 801)
+    y = 0.5 + 2.0 * closed_form(t - 0.3, zeta=0.25, wn=9.0, td=0.2)
+    fit = blocksim.fit_second_order(t, y, final=2.5, t_step=0.3, fit_delay=True, initial=0.5)
+    assert fit["converged"]
+    assert fit["zeta"] == pytest.approx(0.25, rel=1e-6)
+    assert fit["w_n"] == pytest.approx(9.0, rel=1e-6)
+    assert fit["t_d"] == pytest.approx(0.2, rel=1e-6)
+    assert fit["rms"] < 1e-9 and fit["samples"] == 741
+    with pytest.raises(blocksim.ParamError, match="one-dimensional"):
+        blocksim.fit_second_order(np.zeros((3, 3)), np.zeros(9), final=1.0)
+
+
+# --- designs ---
+
+def test_design_smc_returns_the_blocks_parameters():
+    d = blocksim.design_smc({"zeta": ZETA, "w_n": WN}, settling_time=0.05, disturbance_bound=1.0,
+                            boundary=0.5)
+    names = {p["name"] for p in blocksim.block_params("SlidingModeController")}
+    assert set(d["params"]) == names
+    assert d["lambda"] == pytest.approx(math.log(50) / 0.05, rel=1e-15)
+    assert d["rho"] == pytest.approx(1.1, rel=1e-15)
+    g = blocksim.Diagram()
+    g.add("SlidingModeController", "smc", **d["params"])
+    with pytest.raises(blocksim.ParamError, match="settling_time"):
+        blocksim.design_smc({"zeta": ZETA, "w_n": WN}, 0.0, 1.0, 0.5)
+
+
+def test_design_delay_robust_smc_from_intervals_and_models():
+    d = blocksim.design_delay_robust_smc((150, 230), (0.08, 0.16), lambda_=2, eta=20,
+                                         boundary=0.5)
+    assert d["w_n_nominal"] == pytest.approx(math.sqrt(150 * 230), rel=1e-15)
+    assert d["zeta_nominal"] == pytest.approx(math.sqrt(0.08 * 0.16), rel=1e-15)
+    names = {p["name"] for p in blocksim.block_params("DelayRobustSMC")}
+    assert set(d["params"]) == names
+    models = [blocksim.identify_from_overshoot(mp, 0.5) for mp in (0.3, 0.5, 0.6)]
+    dm = blocksim.design_delay_robust_smc(models=models, lambda_=2, eta=20, boundary=0.5)
+    assert dm["params"]["zeta_1"] == pytest.approx(min(m["zeta"] for m in models))
+    assert dm["params"]["w_n2"] == pytest.approx(max(m["w_n"] for m in models))
+    with pytest.raises(blocksim.ParamError, match="either models or"):
+        blocksim.design_delay_robust_smc((1, 2), (0.1, 0.2), lambda_=2, eta=20, boundary=0.5,
+                                         models=models)
+
+
+# --- deovershoot ---
+
+def test_deovershoot_mass_spring_damper(tmp_path, cli):
+    out = tmp_path / "msd_smc.json"
+    new, rep = blocksim.deovershoot(blocksim.load(MSD), "ref", "plant.y", out=out)
+    assert rep["before"]["overshoot"] > 0.1
+    assert rep["after"]["overshoot"] < 0.005
+    assert rep["after"]["settling_2"] <= rep["before"]["settling_2"]
+    assert rep["loop_input"] == "pid.r" and rep["smc_block"] == "smc"
+    # The written diagram validates (CLI and the live JSON Schema) and, simulated on a 1 ms
+    # grid independently of StepInfo, does not overshoot.
+    r = subprocess.run([cli, "validate", str(out)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    jsonschema = pytest.importorskip("jsonschema")
+    jsonschema.validate(json.loads(out.read_text()), blocksim.json_schema())
+    res = blocksim.load(new).simulate(dt=1e-3)
+    assert (res["plant.y"].max() - 0.1) / 0.1 < 0.005
+    assert ("smc.u", "pid.r") in blocksim.load(new).connections
+
+
+def test_deovershoot_cli(cli, tmp_path):
+    out = tmp_path / "new.json"
+    r = subprocess.run([cli, "deovershoot", str(MSD), "--reference", "ref", "--output", "plant.y",
+                        "--out", str(out), "--json"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)
+    assert rep["after"]["overshoot"] < 0.005
+    v = subprocess.run([cli, "validate", str(out)], capture_output=True, text=True, timeout=60)
+    assert v.returncode == 0, v.stderr
+    bad = subprocess.run([cli, "deovershoot", str(MSD), "--reference", "pid", "--output",
+                          "plant.y", "--out", str(out)], capture_output=True, text=True,
+                         timeout=60)
+    assert bad.returncode == 2 and "is a PID, not a Step" in bad.stderr
+
+
+def test_deovershoot_option_errors():
+    with pytest.raises(blocksim.ParamError, match="unknown deovershoot option"):
+        blocksim.deovershoot(str(MSD), "ref", "plant.y", settle=1)
+    with pytest.raises(blocksim.ParamError, match="not driven by"):
+        blocksim.deovershoot(str(MSD), "ref", "plant.y", loop_input="pid.y")
