@@ -33,6 +33,20 @@ blocksim::SimOptions options(double t_end) {
   return opt;
 }
 
+// The same loop with library blocks: TransferFunction plant + PID controller.
+blocksim::Diagram tf_pid_loop() {
+  const dc_motor::Params p;
+  blocksim::Diagram d;
+  d.add("Step", "ref", {{"time", 0.0}});
+  d.add("PID", "pid", {{"kp", p.kp}, {"ki", p.ki}});
+  d.add("TransferFunction", "angle",
+        {{"num", {p.K}}, {"den", {p.J * p.L, p.J * p.R + p.b * p.L, p.b * p.R + p.K * p.K, 0.0}}});
+  d.connect("ref.y", "pid.r");
+  d.connect("angle.y", "pid.y");
+  d.connect("pid.u", "angle.u");
+  return d;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -87,7 +101,9 @@ int main(int argc, char** argv) {
 
   const blocksim::Model model(dc_motor::pi_loop());  // compile once, as a user re-running would
   const blocksim::SimOptions opt = options(0.5);
-  std::vector<double> t_engine, t_hand, t_engine_compile;
+  const blocksim::Model tf_model(tf_pid_loop());
+  std::vector<double> t_engine, t_hand, t_engine_compile, t_tf;
+  blocksim::Result rt;
   blocksim::Result r;
   handwritten::Output h;
   for (int i = 0; i < reps; ++i) {  // interleaved, so drifts of the machine hit both alike
@@ -98,6 +114,9 @@ int main(int argc, char** argv) {
     auto t2 = clock::now();
     blocksim::simulate(dc_motor::pi_loop(), opt);
     auto t3 = clock::now();
+    rt = blocksim::simulate(tf_model, opt);
+    auto t4 = clock::now();
+    t_tf.push_back(std::chrono::duration<double, std::micro>(t4 - t3).count());
     t_engine.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     t_hand.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
     t_engine_compile.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
@@ -118,6 +137,9 @@ int main(int argc, char** argv) {
   std::printf("  ratio engine / hand-written: %.3f   (build+compile+run: %.3f)\n", me / mh,
               mc / mh);
   std::printf("  max |angle difference| on the 1 ms grid: %.2e\n", max_diff);
+  const double mt = median(t_tf);
+  std::printf("  TransferFunction + PID blocks: median %9.1f us  (%ld steps)  ratio %.3f\n", mt,
+              rt.stats.steps, mt / mh);
 
   const long base = measure_in_child(argv[0], "baseline");
   const long eng = measure_in_child(argv[0], "engine");
