@@ -13,9 +13,9 @@
 // Mode refresh. Zero crossings only see continuous motion. When an input jumps at another block's
 // event (a Step, a Pulse edge, a sample hit, a reset), the mode may disagree with the input after
 // the event. Such blocks report a time event from next_time_event() while their mode disagrees
-// with their inputs and re-derive the mode in on_time_event(). After a time event or a sample hit
-// the engine runs it in the same event round, before the instant is logged; after a zero crossing
-// of another block, a moment later (see refresh_time()).
+// with their inputs and re-derive the mode in on_time_event(); the engine runs it in the same
+// instant. (The engine also fires the crossings that a jump makes; the refresh keeps modes right
+// where a jump lands exactly on a switching point.)
 #pragma once
 
 #include <algorithm>
@@ -40,15 +40,10 @@ inline double tie(double d, double toward) {
   return toward > 0.0 ? kTie : -kTie;
 }
 
-// The time at which a block whose mode disagrees with its inputs asks to be refreshed.
-//
-// Workaround: the engine runs due time events after time events and sample hits, but not after
-// zero-crossing events; a time event "due now" then stops the run ("an event ... was not
-// handled"). A few ulps after `t` is still due now for the engine's event rounds (tolerance
-// 1e-13 relative), and strictly after `t` at the top of its loop, where it becomes a stop time
-// one tiny step ahead (an output time exactly at such a zero crossing then logs the old mode).
-// When the engine also runs time events after zero crossings this can become `return t;`.
-inline double refresh_time(double t) { return t + 1e-14 * std::max(1.0, std::fabs(t)); }
+// The time at which a block whose mode disagrees with its inputs asks to be refreshed: now. The
+// engine runs time events that fall due at an instant after that instant's other events (also
+// after zero crossings), before it logs the instant.
+inline double refresh_time(double t) { return t; }
 
 // Three-way mode of a signal against [lo, hi]: +1 above, -1 below, 0 inside. On a boundary
 // (a tie) the current mode `m` is kept if it is one of the two adjacent modes.
