@@ -20,12 +20,7 @@ const ParamTable<UnitDelay::Params>& UnitDelay::param_table() {
 }
 
 UnitDelay::UnitDelay(const Params& p) : width_(p.width) {
-  using support::format_number;
-  if (!(p.sample_time > 0) || !std::isfinite(p.sample_time))
-    throw ParamError("sample_time", "must be > 0, got " + format_number(p.sample_time));
-  if (!(p.offset >= 0) || !std::isfinite(p.offset))
-    throw ParamError("offset", "must be >= 0, got " + format_number(p.offset));
-  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
+  // sample_time, offset and width are checked by add_input / add_sample_time.
   add_input("u", width_);
   add_output("y", width_, Feedthrough::none());
   std::vector<double> xd(2 * width_, p.initial);

@@ -1,10 +1,18 @@
 #include "blocksim/block.hpp"
 
 #include <cmath>
+#include <sstream>
 
 #include "blocksim/errors.hpp"
 
 namespace blocksim {
+namespace {
+std::string num(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+}  // namespace
 
 int Block::input_index(std::string_view name) const {
   for (std::size_t i = 0; i < inputs_.size(); ++i)
@@ -29,14 +37,18 @@ void Block::on_step_accepted(const Context&, Work&) const {}
 std::unique_ptr<Work> Block::make_work() const { return nullptr; }
 
 int Block::add_input(std::string name, int width, bool optional) {
-  if (width < 1) throw ParamError("width", "input \"" + name + "\" needs a width >= 1");
+  if (width < 1)
+    throw ParamError("width",
+                     "must be >= 1, got " + std::to_string(width) + " (input \"" + name + "\")");
   if (input_index(name) >= 0) throw DiagramError("duplicate input port \"" + name + "\"");
   inputs_.push_back({std::move(name), width, optional});
   return static_cast<int>(inputs_.size()) - 1;
 }
 
 int Block::add_output(std::string name, int width, Feedthrough ft) {
-  if (width < 1) throw ParamError("width", "output \"" + name + "\" needs a width >= 1");
+  if (width < 1)
+    throw ParamError("width",
+                     "must be >= 1, got " + std::to_string(width) + " (output \"" + name + "\")");
   if (output_index(name) >= 0) throw DiagramError("duplicate output port \"" + name + "\"");
   std::vector<int> ports;
   if (ft.is_all()) {
@@ -73,9 +85,9 @@ int Block::add_zero_crossing(std::string name, Crossing direction) {
 
 int Block::add_sample_time(double period, double offset) {
   if (!(period > 0) || !std::isfinite(period))
-    throw ParamError("sample_time", "must be a positive finite period");
+    throw ParamError("sample_time", "must be > 0, got " + num(period));
   if (!(offset >= 0) || !std::isfinite(offset))
-    throw ParamError("sample_offset", "must be a nonnegative finite offset");
+    throw ParamError("offset", "must be >= 0, got " + num(offset));
   sample_times_.push_back({period, offset});
   return static_cast<int>(sample_times_.size()) - 1;
 }
