@@ -1,5 +1,6 @@
 #include "blocksim/diagram.hpp"
 
+#include <algorithm>
 #include <cctype>
 
 #include "blocksim/blocks/subsystem.hpp"
@@ -40,7 +41,21 @@ const Block& Diagram::insert(BlockEntry e) {
                        "use letters, digits and '_', starting with a letter or '_'");
   if (has_block(e.name))
     throw DiagramError("duplicate block name \"" + e.name + "\"", "block names must be unique");
+  if (e.subsystem && e.subsystem->depth() + 1 > kMaxSubsystemDepth)
+    throw DiagramError("subsystems nested deeper than " + std::to_string(kMaxSubsystemDepth),
+                       "flatten some levels of the hierarchy");
   index_[e.name] = entries_.size();
+  drivers_.emplace_back(e.block->inputs().size(), -1);
+  int position = -1;
+  if (e.type == "Inport" && !e.subsystem) {
+    position = static_cast<int>(inports_.size());
+    inports_.push_back(e.name);
+  } else if (e.type == "Outport" && !e.subsystem) {
+    position = static_cast<int>(outports_.size());
+    outports_.push_back(e.name);
+  }
+  port_position_.push_back(position);
+  if (e.subsystem) depth_ = std::max(depth_, e.subsystem->depth() + 1);
   entries_.push_back(std::move(e));
   return *entries_.back().block;
 }
@@ -79,6 +94,16 @@ const Block& Diagram::add_subsystem(const std::string& name, const Diagram& inne
   e.subsystem = copy;
   e.block = std::make_shared<Subsystem>(*copy);
   return insert(std::move(e));
+}
+
+int Diagram::entry_index(const std::string& name) const {
+  const auto it = index_.find(name);
+  return it == index_.end() ? -1 : static_cast<int>(it->second);
+}
+
+int Diagram::port_position(const std::string& name) const {
+  const int i = entry_index(name);
+  return i < 0 ? -1 : port_position_[i];
 }
 
 const BlockEntry& Diagram::entry(const std::string& name) const {
@@ -149,27 +174,15 @@ void Diagram::connect(const PortRef& from, const PortRef& to) {
     throw DiagramError("width mismatch connecting " + from_name + " (width " + std::to_string(wf) +
                            ") to " + to_name + " (width " + std::to_string(wt) + ")",
                        "use Mux/Demux or set the blocks' widths to agree");
+  drivers_[entry_index(to.block)][to.port] = static_cast<int>(connections_.size());
   connections_.push_back({from, to});
 }
 
 const Connection* Diagram::driver_of(const PortRef& input) const {
-  for (const auto& c : connections_)
-    if (c.to.block == input.block && c.to.port == input.port) return &c;
-  return nullptr;
-}
-
-std::vector<std::string> Diagram::inports() const {
-  std::vector<std::string> out;
-  for (const auto& e : entries_)
-    if (e.type == "Inport") out.push_back(e.name);
-  return out;
-}
-
-std::vector<std::string> Diagram::outports() const {
-  std::vector<std::string> out;
-  for (const auto& e : entries_)
-    if (e.type == "Outport") out.push_back(e.name);
-  return out;
+  const int i = entry_index(input.block);
+  if (i < 0 || input.port < 0 || input.port >= static_cast<int>(drivers_[i].size())) return nullptr;
+  const int c = drivers_[i][input.port];
+  return c < 0 ? nullptr : &connections_[c];
 }
 
 }  // namespace blocksim

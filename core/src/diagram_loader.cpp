@@ -528,69 +528,6 @@ DiagramFile finish(const Json& doc, const std::string& origin, const std::string
 
 }  // namespace
 
-const std::vector<std::string>& sim_option_names() {
-  static const std::vector<std::string> names = {"t_start",
-                                                 "t_end",
-                                                 "solver",
-                                                 "rtol",
-                                                 "atol",
-                                                 "max_step",
-                                                 "initial_step",
-                                                 "max_steps",
-                                                 "output_step",
-                                                 "output_times",
-                                                 "log_steps",
-                                                 "log_events",
-                                                 "max_consecutive_events",
-                                                 "log"};
-  return names;
-}
-
-SimOptions sim_options_from_json(const Json& s, SimOptions o) {
-  if (!s.is_object()) throw ParamError("simulation", "settings must be an object");
-  const auto& names = sim_option_names();
-  for (auto it = s.begin(); it != s.end(); ++it) {
-    const std::string& k = it.key();
-    const Json& v = it.value();
-    if (std::find(names.begin(), names.end(), k) == names.end())
-      throw ParamError(k, "unknown setting", suggestion_hint(k, names));
-    auto number = [&] { return param_value::to_number(k, v, {}); };
-    if (k == "t_start")
-      o.t_start = number();
-    else if (k == "t_end")
-      o.t_end = number();
-    else if (k == "rtol")
-      o.rtol = number();
-    else if (k == "atol")
-      o.atol = number();
-    else if (k == "max_step")
-      o.max_step = number();
-    else if (k == "initial_step")
-      o.initial_step = number();
-    else if (k == "output_step")
-      o.output_step = number();
-    else if (k == "max_steps")
-      o.max_steps = param_value::to_integer(k, v, check::at_least(1));
-    else if (k == "max_consecutive_events")
-      o.max_consecutive_events = param_value::to_integer(k, v, check::at_least(1));
-    else if (k == "output_times")
-      o.output_times = param_value::to_vector(k, v, {});
-    else if (k == "log_steps")
-      o.log_steps = param_value::to_boolean(k, v);
-    else if (k == "log_events")
-      o.log_events = param_value::to_boolean(k, v);
-    else if (k == "solver") {
-      const std::string m = param_value::to_string(k, v, check::one_of({"bdf", "adams"}));
-      o.method = m == "bdf" ? Method::Bdf : Method::Adams;
-    } else if (k == "log") {
-      if (!v.is_array()) throw ParamError(k, "must be an array of \"block.port\" names");
-      o.log.clear();
-      for (const auto& x : v) o.log.push_back(param_value::to_string(k, x, {}));
-    }
-  }
-  return o;
-}
-
 Override parse_override(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)

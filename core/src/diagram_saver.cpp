@@ -5,24 +5,6 @@
 
 namespace blocksim {
 
-Json sim_options_to_json(const SimOptions& o) {
-  Json s = Json::object();
-  s["t_start"] = o.t_start;
-  s["t_end"] = o.t_end;
-  s["solver"] = o.method == Method::Bdf ? "bdf" : "adams";
-  s["rtol"] = o.rtol;
-  s["atol"] = o.atol;
-  if (o.max_step > 0) s["max_step"] = o.max_step;
-  if (o.initial_step > 0) s["initial_step"] = o.initial_step;
-  s["max_steps"] = o.max_steps;
-  if (o.output_step > 0) s["output_step"] = o.output_step;
-  if (!o.output_times.empty()) s["output_times"] = o.output_times;
-  if (o.log_steps) s["log_steps"] = true;
-  if (o.log_events) s["log_events"] = true;
-  s["max_consecutive_events"] = o.max_consecutive_events;
-  return s;
-}
-
 Json diagram_to_json(const Diagram& d, const SimOptions* options, const std::string& description) {
   Json out = Json::object();
   out["version"] = kDiagramFormatVersion;

@@ -15,86 +15,156 @@ struct FlatPort {
   int port;
 };
 
-// Flattening: walks the subsystem tree, creating flat blocks and resolving every input to the
-// flat output that drives it.
+// Flattening: one instance per subsystem occurrence (the tree walk recurses at most
+// kMaxSubsystemDepth deep), then every input resolved to the flat output that drives it by
+// following wires through Inport/Outport/Subsystem ports iteratively, each wire once (memoised),
+// so feedback between subsystems and long pass-through chains cost linear time.
 class Flattener {
  public:
   std::vector<FlatBlock> blocks;
-  std::map<std::string, int> index;  // path -> flat block
-  // For each flat block and input port: its driver (if any), and a readable name of the input.
+  // For each flat block and input port: its driver (if any).
   std::vector<std::vector<std::optional<FlatPort>>> drivers;
-  // Inputs fed (through any nesting) by an Inport that nothing drives: the Inport's name.
+  // Inputs fed (through any nesting) by an Inport that nothing drives: the Inport's path.
   std::map<std::pair<int, int>, std::string> undriven;
   // "sub.out" and "a/sub.out" names of subsystem outputs -> the flat output behind them.
   std::vector<std::pair<std::string, FlatPort>> aliases;
 
-  void flatten(const Diagram& d, const std::string& prefix,
-               const std::vector<std::optional<FlatPort>>& inport_sources) {
-    // Blocks first so that sources can be resolved in any order.
-    for (const auto& e : d.entries()) {
+  explicit Flattener(const Diagram& top) {
+    add_instance(top, "", -1, -1);
+    for (std::size_t i = 0; i < instances_.size(); ++i) connect_instance(static_cast<int>(i));
+  }
+
+ private:
+  struct Instance {
+    const Diagram* diagram;
+    std::string prefix;         // "" or "a/b/"
+    int parent, entry;          // the Subsystem entry in the parent that this instance is
+    std::vector<int> flat;      // entry -> flat block, or -1
+    std::vector<int> child;     // entry -> instance of a subsystem, or -1
+    std::vector<int> out_base;  // entry -> first id of its outputs in resolved_
+  };
+  static constexpr int kUnknown = -3, kVisiting = -2, kUndriven = -1;
+
+  void add_instance(const Diagram& d, const std::string& prefix, int parent, int entry) {
+    const int id = static_cast<int>(instances_.size());
+    instances_.push_back({&d, prefix, parent, entry, {}, {}, {}});
+    const auto& entries = d.entries();
+    std::vector<int> flat(entries.size(), -1), child(entries.size(), -1), base(entries.size());
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      const BlockEntry& e = entries[k];
+      base[k] = static_cast<int>(resolved_.size());
+      resolved_.resize(resolved_.size() + e.block->outputs().size(), kUnknown);
       if (e.subsystem || e.type == "Inport" || e.type == "Outport") continue;
+      flat[k] = static_cast<int>(blocks.size());
       FlatBlock fb;
       fb.path = prefix + e.name;
       fb.type = e.type;
       fb.block = e.block;
-      index[fb.path] = static_cast<int>(blocks.size());
       blocks.push_back(std::move(fb));
       drivers.emplace_back(e.block->inputs().size());
     }
-    for (const auto& e : d.entries()) {
-      if (!e.subsystem) continue;
-      flatten(*e.subsystem, prefix + e.name + "/", subsystem_inputs(d, prefix, inport_sources, e));
+    instances_[id].flat = std::move(flat);
+    instances_[id].out_base = std::move(base);
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      if (!entries[k].subsystem) continue;
+      child[k] = static_cast<int>(instances_.size());
+      add_instance(*entries[k].subsystem, prefix + entries[k].name + "/", id, static_cast<int>(k));
     }
+    instances_[id].child = std::move(child);
+  }
+
+  void connect_instance(int id) {
+    const Instance& in = instances_[id];
+    const Diagram& d = *in.diagram;
+    for (const auto& name : d.outports())
+      if (!d.driver_of({name, 0}))
+        throw DiagramError("Outport \"" + in.prefix + name + "\" is not driven",
+                           "connect a signal to it, or remove it");
     for (const auto& c : d.connections()) {
-      const BlockEntry& dst = d.entry(c.to.block);
-      if (dst.subsystem || dst.type == "Outport") continue;  // resolved from the other side
-      const int b = index.at(prefix + c.to.block);
-      drivers[b][c.to.port] = resolve(d, prefix, inport_sources, c.from);
-      const BlockEntry& src = d.entry(c.from.block);
-      if (!drivers[b][c.to.port] && src.type == "Inport")
-        undriven[{b, c.to.port}] = prefix + src.name;
+      const int k = d.entry_index(c.to.block);
+      const int b = in.flat[k];
+      if (b < 0) continue;  // a Subsystem or Outport: resolved from the other side
+      const int src = resolve(id, c.from);
+      if (src >= 0) drivers[b][c.to.port] = flat_port(src);
+      if (src == kUndriven && !undriven_via_.empty()) undriven[{b, c.to.port}] = undriven_via_;
     }
-    for (const auto& e : d.entries()) {  // subsystem outputs under their own names
+    for (std::size_t k = 0; k < d.entries().size(); ++k) {  // subsystem outputs by name
+      const BlockEntry& e = d.entries()[k];
       if (!e.subsystem) continue;
-      const auto outs = e.subsystem->outports();
-      for (std::size_t i = 0; i < outs.size(); ++i)
-        if (auto src = resolve(d, prefix, inport_sources, {e.name, static_cast<int>(i)}))
-          aliases.push_back({prefix + e.name + "." + outs[i], *src});
+      const auto& outs = e.subsystem->outports();
+      for (std::size_t i = 0; i < outs.size(); ++i) {
+        const int src = resolve(id, {e.name, static_cast<int>(i)});
+        if (src >= 0) aliases.push_back({in.prefix + e.name + "." + outs[i], flat_port(src)});
+      }
     }
   }
 
- private:
-  std::vector<std::optional<FlatPort>> subsystem_inputs(
-      const Diagram& d, const std::string& prefix,
-      const std::vector<std::optional<FlatPort>>& inport_sources, const BlockEntry& sub) {
-    std::vector<std::optional<FlatPort>> sources(sub.block->inputs().size());
-    for (std::size_t i = 0; i < sources.size(); ++i)
-      if (const Connection* c = d.driver_of({sub.name, static_cast<int>(i)}))
-        sources[i] = resolve(d, prefix, inport_sources, c->from);
-    return sources;
+  FlatPort flat_port(int id) const { return flat_ports_[id]; }
+
+  // The flat output (an index into flat_ports_) behind output `from` of instance `inst`, or
+  // kUndriven. Follows the wire step by step; every output visited gets the answer.
+  int resolve(int inst, PortRef from) {
+    std::vector<int>& path = path_;
+    path.clear();
+    undriven_via_.clear();
+    int answer = kUndriven;
+    for (;;) {
+      const Instance& in = instances_[inst];
+      const Diagram& d = *in.diagram;
+      const int k = d.entry_index(from.block);
+      const int id = in.out_base[k] + from.port;
+      if (resolved_[id] == kVisiting) throw wire_loop(inst, from);
+      if (resolved_[id] != kUnknown) {
+        answer = resolved_[id];
+        if (answer == kUndriven) undriven_via_ = undriven_name_[id];
+        break;
+      }
+      resolved_[id] = kVisiting;
+      path.push_back(id);
+      const BlockEntry& e = d.entries()[k];
+      const Connection* c = nullptr;
+      if (in.flat[k] >= 0) {  // a block: the answer
+        answer = static_cast<int>(flat_ports_.size());
+        flat_ports_.push_back({in.flat[k], from.port});
+        break;
+      }
+      if (e.subsystem) {  // into the subsystem, to what drives its Outport
+        const int child = in.child[k];
+        const Diagram& inner = *instances_[child].diagram;
+        c = inner.driver_of({inner.outports()[from.port], 0});
+        inst = child;
+      } else {  // an Inport: out to what drives the subsystem's input in the parent
+        if (in.parent >= 0) {
+          const Instance& parent = instances_[in.parent];
+          const std::string& sub = parent.diagram->entries()[in.entry].name;
+          c = parent.diagram->driver_of({sub, d.port_position(e.name)});
+        }
+        if (!c) undriven_via_ = in.prefix + e.name;
+        inst = in.parent;
+      }
+      if (!c) break;
+      from = c->from;
+    }
+    for (int id : path) {
+      resolved_[id] = answer;
+      if (answer == kUndriven && !undriven_via_.empty()) undriven_name_[id] = undriven_via_;
+    }
+    return answer;
   }
 
-  // The flat output behind output `from` of diagram `d`.
-  std::optional<FlatPort> resolve(const Diagram& d, const std::string& prefix,
-                                  const std::vector<std::optional<FlatPort>>& inport_sources,
-                                  const PortRef& from) {
-    const BlockEntry& e = d.entry(from.block);
-    if (e.type == "Inport" && !e.subsystem) {
-      const auto names = d.inports();
-      const auto pos = std::find(names.begin(), names.end(), e.name) - names.begin();
-      return static_cast<std::size_t>(pos) < inport_sources.size() ? inport_sources[pos]
-                                                                   : std::nullopt;
-    }
-    if (e.subsystem) {
-      const Diagram& inner = *e.subsystem;
-      const std::string outport = inner.outports()[from.port];
-      const Connection* c = inner.driver_of({outport, 0});
-      if (!c) return std::nullopt;
-      return resolve(inner, prefix + e.name + "/", subsystem_inputs(d, prefix, inport_sources, e),
-                     c->from);
-    }
-    return FlatPort{index.at(prefix + e.name), from.port};
+  DiagramError wire_loop(int inst, const PortRef& from) const {
+    const Instance& in = instances_[inst];
+    return DiagramError("subsystem ports wired in a loop with no block inside it, through " +
+                            in.prefix + from.block,
+                        "a signal must start at a block's output; remove the loop of wires");
   }
+
+  std::vector<Instance> instances_;
+  std::vector<int> resolved_;         // every output of every entry: answer, or kUnknown...
+  std::vector<FlatPort> flat_ports_;  // answers
+  std::map<int, std::string> undriven_name_;
+  std::vector<int> path_;
+  std::string undriven_via_;
 };
 
 std::string out_name(const std::vector<FlatBlock>& blocks, int b, int p) {
@@ -107,8 +177,7 @@ std::string in_name(const std::vector<FlatBlock>& blocks, int b, int p) {
 }  // namespace
 
 Model::Model(const Diagram& diagram) {
-  Flattener f;
-  f.flatten(diagram, "", {});
+  Flattener f(diagram);
   blocks_ = std::move(f.blocks);
   const int nb = static_cast<int>(blocks_.size());
 
@@ -200,6 +269,7 @@ Model::Model(const Diagram& diagram) {
     s.name = name;
     aliases_.push_back(std::move(s));
   }
+  build_indices();
   if (static_cast<int>(schedule_.size()) == nn) return;
 
   // An algebraic loop: walk predecessors among the unscheduled nodes until one repeats.
@@ -233,17 +303,23 @@ Model::Model(const Diagram& diagram) {
 }
 
 const SignalInfo* Model::find_signal(const std::string& name) const {
-  for (const auto& s : signals_)
-    if (s.name == name) return &s;
-  for (const auto& s : aliases_)
-    if (s.name == name) return &s;
-  return nullptr;
+  const auto it = signal_index_.find(name);
+  if (it == signal_index_.end()) return nullptr;
+  return it->second < signals_.size() ? &signals_[it->second]
+                                      : &aliases_[it->second - signals_.size()];
 }
 
 int Model::find_block(const std::string& path) const {
+  const auto it = block_index_.find(path);
+  return it == block_index_.end() ? -1 : it->second;
+}
+
+void Model::build_indices() {
   for (std::size_t b = 0; b < blocks_.size(); ++b)
-    if (blocks_[b].path == path) return static_cast<int>(b);
-  return -1;
+    block_index_.emplace(blocks_[b].path, static_cast<int>(b));
+  for (std::size_t i = 0; i < signals_.size(); ++i) signal_index_.emplace(signals_[i].name, i);
+  for (std::size_t i = 0; i < aliases_.size(); ++i)
+    signal_index_.emplace(aliases_[i].name, signals_.size() + i);
 }
 
 std::vector<double> Model::initial_states() const {

@@ -7,9 +7,9 @@
 // flattened when the model is compiled, so they cost nothing at run time.
 #pragma once
 
-#include <map>
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "blocksim/block.hpp"
@@ -19,6 +19,10 @@
 namespace blocksim {
 
 class Diagram;
+
+// Subsystems nest at most this deep: every walk over the subsystem tree (flattening, saving,
+// loading) may then recurse safely.
+inline constexpr int kMaxSubsystemDepth = 32;
 
 struct PortRef {
   std::string block;
@@ -46,7 +50,8 @@ class Diagram {
   // Adds a block object built in C++ (a custom block not in the registry).
   const Block& add_block(const std::string& name, std::shared_ptr<const Block> block,
                          const std::string& type = "Custom");
-  // Adds `inner` (copied) as a block whose ports are its Inport and Outport blocks.
+  // Adds `inner` (copied) as a block whose ports are its Inport and Outport blocks. Throws
+  // DiagramError when that would nest subsystems deeper than kMaxSubsystemDepth.
   const Block& add_subsystem(const std::string& name, const Diagram& inner);
 
   // "block.port" (or "block" when it has exactly one port of that direction).
@@ -55,9 +60,10 @@ class Diagram {
 
   bool has_block(const std::string& name) const { return index_.count(name) != 0; }
   const BlockEntry& entry(const std::string& name) const;  // throws DiagramError
+  int entry_index(const std::string& name) const;          // -1 when unknown
   const std::vector<BlockEntry>& entries() const { return entries_; }
   const std::vector<Connection>& connections() const { return connections_; }
-  // The connection into an input, or nullptr.
+  // The connection into an input, or nullptr (constant time).
   const Connection* driver_of(const PortRef& input) const;
 
   PortRef output_ref(const std::string& text) const;  // parses and checks "block.port"
@@ -65,15 +71,23 @@ class Diagram {
   std::string port_name(const PortRef& ref, bool output) const;  // "block.port"
 
   // Names of Inport / Outport blocks in order: the ports of this diagram used as a subsystem.
-  std::vector<std::string> inports() const;
-  std::vector<std::string> outports() const;
+  const std::vector<std::string>& inports() const { return inports_; }
+  const std::vector<std::string>& outports() const { return outports_; }
+  // Position of an Inport/Outport block among inports()/outports(), or -1.
+  int port_position(const std::string& name) const;
+  // Subsystem nesting depth: 0 for a diagram without subsystems.
+  int depth() const { return depth_; }
 
  private:
   const Block& insert(BlockEntry entry);
   PortRef parse(const std::string& text, bool output) const;
   std::vector<BlockEntry> entries_;
-  std::map<std::string, std::size_t> index_;
+  std::unordered_map<std::string, std::size_t> index_;
   std::vector<Connection> connections_;
+  std::vector<std::vector<int>> drivers_;  // entry -> input port -> connection index, or -1
+  std::vector<std::string> inports_, outports_;
+  std::vector<int> port_position_;  // entry -> position among inports_/outports_, or -1
+  int depth_ = 0;
 };
 
 // True for names usable as block names: [A-Za-z_][A-Za-z0-9_]*.

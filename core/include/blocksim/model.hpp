@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "blocksim/block.hpp"
@@ -62,10 +63,13 @@ class Model {
   const std::vector<int>& hook_blocks() const { return hook_blocks_; }
 
  private:
+  void build_indices();
   std::vector<FlatBlock> blocks_;
   std::vector<OutputEval> schedule_;
   std::vector<SignalInfo> signals_;
   std::vector<SignalInfo> aliases_;  // subsystem outputs
+  std::unordered_map<std::string, int> block_index_;
+  std::unordered_map<std::string, std::size_t> signal_index_;  // signals_, then aliases_
   std::vector<int> state_blocks_, zc_blocks_, hook_blocks_;
   int num_states_ = 0, num_discrete_ = 0, num_zc_ = 0, signal_size_ = 0;
 };
