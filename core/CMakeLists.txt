@@ -13,6 +13,7 @@ add_library(blocksim SHARED
   src/result.cpp
   src/expressions.cpp
   src/diagram_loader.cpp
+  src/json_reader.cpp
   src/sim_options.cpp
   src/diagram_saver.cpp
   src/describe.cpp

@@ -1,19 +1,29 @@
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
 #include <cstring>
-#include <fstream>
+#include <map>
+#include <memory>
 #include <set>
-#include <sstream>
 
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/plugin.hpp"
 #include "expressions.hpp"
+#include "json_reader.hpp"
 #include "suggest.hpp"
 
 namespace blocksim {
 namespace {
 
-constexpr int kMaxNesting = 32;
-constexpr std::size_t kMaxFileBytes = 64u << 20;
+// Names quoted in messages are cut to this length: a hostile file cannot flood the terminal.
+std::string quoted(const std::string& s) {
+  return "\"" + (s.size() <= 200 ? s : s.substr(0, 197) + "...") + "\"";
+}
 
 std::string kind_of(const Json& v) {
   if (v.is_object()) return "an object";
@@ -34,58 +44,97 @@ std::string join_path(const std::string& dir, const std::string& file) {
   return dir == "." ? file : dir + "/" + file;
 }
 
-// line:column of a byte offset.
-std::string line_col(const std::string& text, std::size_t byte) {
-  std::size_t line = 1, col = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
+// Reads a whole regular file, refusing anything else before blocking on it or reading more
+// than `limit` bytes. Returns "" on success, else the reason.
+std::string read_regular_file(const std::string& path, std::size_t limit, std::string& text) {
+  if (path.find('\0') != std::string::npos) return "the path contains a NUL byte";
+  // O_NONBLOCK: opening a FIFO must not wait for a writer; the type is checked on the open file.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return std::strerror(errno);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return std::string("cannot read it: ") + std::strerror(errno);
+  if (S_ISDIR(st.st_mode)) return "it is a directory, not a file";
+  if (!S_ISREG(st.st_mode)) return "it is not a regular file (a FIFO, device or socket)";
+  if (static_cast<std::size_t>(st.st_size) > limit)
+    return "the file has " + std::to_string(st.st_size) + " bytes, more than the limit of " +
+           std::to_string(limit);
+  text.clear();
+  text.reserve(static_cast<std::size_t>(st.st_size));
+  char buf[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return std::string("cannot read it: ") + std::strerror(errno);
+    if (n == 0) break;
+    if (text.size() + static_cast<std::size_t>(n) > limit)  // grew while we read
+      return "the file has more than the limit of " + std::to_string(limit) + " bytes";
+    text.append(buf, static_cast<std::size_t>(n));
   }
-  return std::to_string(line) + ":" + std::to_string(col);
+  return "";
 }
+
+// The canonical path of an existing file (symlinks, "." and ".." resolved), or "".
+std::string canonical(const std::string& path) {
+  if (path.find('\0') != std::string::npos) return "";
+  char resolved[PATH_MAX];
+  return realpath(path.c_str(), resolved) ? std::string(resolved) : std::string();
+}
+
+// State shared by every document of one load: options, problems, files read, budgets.
+struct Session {
+  Session(const Registry& r, const LoadOptions& o) : registry(r), options(o) {}
+  const Registry& registry;
+  const LoadOptions& options;
+  std::vector<std::string> problems;  // the first kMaxProblems
+  std::size_t total_problems = 0;
+  std::map<std::string, std::shared_ptr<const Json>> files;  // by canonical path, read once
+  long blocks = 0, instances = 0;
+  std::vector<std::string> unchecked;
+  std::vector<std::string> skipped_plugins;  // listed but not loaded (PluginPolicy::Never)
+  bool refused_plugins = false;              // listed and refused (PluginPolicy::LoadedOnly)
+  static constexpr std::size_t kMaxProblems = 200;
+};
 
 // Loads one document (a file or an inline subsystem) into a Diagram, collecting every problem.
 class Loader {
  public:
-  Loader(const Registry& registry, std::vector<std::string>& problems)
-      : registry_(registry), problems_(problems) {}
+  explicit Loader(Session& session)
+      : session_(session), registry_(session.registry), problems_(session.problems) {}
 
-  // Parses a file; returns false (with a problem recorded) when it cannot be read or parsed.
-  bool read(const std::string& path, const std::string& where, Json& doc) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) {
-      problem_at(where, "cannot open \"" + path + "\"",
-                 "check the path (relative paths start at the including file)");
-      return false;
+  // Reads and parses a file once per load (by canonical path); returns nullptr (with a problem
+  // recorded at `where`) when it cannot be read or parsed.
+  std::shared_ptr<const Json> read(const std::string& path, const std::string& where,
+                                   const std::string& who = "") {
+    const std::string key = canonical(path);
+    if (!key.empty()) {
+      const auto it = session_.files.find(key);
+      if (it != session_.files.end()) return it->second;
     }
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    const std::string text = ss.str();
-    if (text.size() > kMaxFileBytes) {
-      problem_at(path, "file larger than 64 MiB", "");
-      return false;
+    std::string text;
+    const std::string why = read_regular_file(path, session_.options.limits.max_file_bytes, text);
+    const std::string suffix = who.empty() ? "" : " (" + who + ")";
+    if (!why.empty()) {
+      problem_at(where, "cannot open " + quoted(path) + ": " + why + suffix,
+                 "check the path (relative paths start at the including file)");
+      return nullptr;
     }
     if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
-      problem_at(path, "the file is empty",
+      problem_at(path, "the file is empty" + suffix,
                  "a diagram is a JSON object, see docs/diagram-format.md");
-      return false;
+      return nullptr;
     }
-    try {
-      doc = Json::parse(text);
-    } catch (const Json::parse_error& e) {
-      // "[json.exception.parse_error.101] parse error at line 2, column 9: syntax error while
-      // parsing object - ..." -> "syntax error while parsing object - ..."
-      std::string msg = e.what();
-      const auto colon = msg.find(": ", msg.find("parse error"));
-      if (colon != std::string::npos) msg = msg.substr(colon + 2);
-      problem_at(path + ":" + line_col(text, e.byte == 0 ? 0 : e.byte - 1), msg, "");
-      return false;
+    auto doc = std::make_shared<Json>();
+    JsonReadError err;
+    if (!read_json(text, *doc, err)) {
+      problem_at(path + ":" + err.where, err.what + suffix, "");
+      return nullptr;
     }
-    return true;
+    if (!key.empty()) session_.files[key] = doc;
+    return doc;
   }
 
   // Builds `doc` into `out`. `file` names the document in messages; `params` are the values
@@ -122,18 +171,26 @@ class Loader {
     if (doc.contains("metadata")) out.metadata = doc["metadata"];
 
     // Parameters: own table, then overrides (masked-subsystem values or --set).
+    std::set<std::string> rejected;  // reported once, not again when evaluated
     if (doc.contains("parameters")) {
       const Json& table = doc["parameters"];
       if (!table.is_object()) {
         problem("/parameters", "must be an object of name: value", "");
       } else {
         for (auto it = table.begin(); it != table.end(); ++it) {
-          if (!is_valid_block_name(it.key()))
-            problem("/parameters/" + it.key(),
-                    "invalid parameter name \"" + it.key().substr(0, 60) + "\"",
+          if (!is_valid_block_name(it.key())) {
+            problem("/parameters/" + it.key(), "invalid parameter name " + quoted(it.key()),
                     "use letters, digits and '_'");
-          else
+            rejected.insert(it.key());
+            continue;
+          }
+          try {
+            check_parameter_name(it.key());
             params.define(it.key(), it.value());
+          } catch (const Error& e) {
+            problem("/parameters/" + it.key(), e.detail(), e.hint());
+            rejected.insert(it.key());
+          }
         }
       }
     }
@@ -144,13 +201,14 @@ class Loader {
         if (doc.contains("parameters") && doc["parameters"].is_object())
           for (auto p = doc["parameters"].begin(); p != doc["parameters"].end(); ++p)
             own.push_back(p.key());
-        problem("", "no parameter \"" + it.key() + "\" to set", suggestion_hint(it.key(), own));
+        problem("", "no parameter " + quoted(it.key()) + " to set", suggestion_hint(it.key(), own));
         continue;
       }
       params.define(it.key(), it.value());
     }
     if (doc.contains("parameters") && doc["parameters"].is_object())
       for (auto it = doc["parameters"].begin(); it != doc["parameters"].end(); ++it) {
+        if (rejected.count(it.key())) continue;
         try {
           out.parameters[it.key()] = params.value(it.key());
         } catch (const Error& e) {
@@ -168,12 +226,10 @@ class Loader {
             problem("/plugins/" + std::to_string(i), "must be a path string", "");
             continue;
           }
-          out.plugins.push_back(join_path(base_dir, pl[i]));
-          try {  // before the blocks, which may use its types
-            load_plugin(out.plugins.back());
-          } catch (const Error& e) {
-            problem("/plugins/" + std::to_string(i), e.what(), "");
-          }
+          const std::string lib = join_path(base_dir, pl[i]);
+          const std::string ptr = "/plugins/" + std::to_string(i);
+          out.plugins.push_back(lib);
+          use_plugin(lib, ptr);  // before the blocks, which may use its types
         }
       }
     }
@@ -224,7 +280,8 @@ class Loader {
   void problem_at(const std::string& where, const std::string& what, const std::string& hint) {
     std::string s = where + ": " + what;
     if (!hint.empty()) s += ". Hint: " + hint;
-    if (problems_.size() < 200) problems_.push_back(s);
+    ++session_.total_problems;
+    if (problems_.size() < Session::kMaxProblems) problems_.push_back(s);
   }
 
   // Evaluates the parameters of a registered type: expressions for numeric kinds.
@@ -286,8 +343,33 @@ class Loader {
       add_subsystem(b, ptr, who, name, given, base_dir, params, stack, out, depth, failed);
       return;
     }
+    const LoadLimits& limits = session_.options.limits;
+    if (++session_.blocks > limits.max_blocks) {
+      if (session_.blocks == limits.max_blocks + 1)
+        problem(ptr,
+                who + ": more than " + std::to_string(limits.max_blocks) +
+                    " blocks in this load (at " + instance_path_ + name + ", files " +
+                    chain(stack) + ")",
+                "raise LoadLimits::max_blocks if the model is really this large");
+      failed.insert(name);
+      return;
+    }
     if (!registry_.contains(type)) {
-      problem(ptr + "/type", who + ": unknown block type \"" + type.substr(0, 60) + "\"",
+      if (session_.refused_plugins) {  // already reported: the type may come from it
+        failed.insert(name);
+        return;
+      }
+      if (!session_.skipped_plugins.empty()) {  // validate: the type may come from a plugin
+        std::string libs;
+        for (const auto& l : session_.skipped_plugins) libs += (libs.empty() ? "" : ", ") + l;
+        session_.unchecked.push_back(file_ + ":" + prefix_ + ptr + ": " + who +
+                                     ": not checked: the type is not built in and would come "
+                                     "from a plugin (" +
+                                     libs + "), which validate does not load");
+        failed.insert(name);
+        return;
+      }
+      problem(ptr + "/type", who + ": unknown block type " + quoted(type.substr(0, 60)),
               suggestion_hint(type, registry_.names()));
       failed.insert(name);
       return;
@@ -310,6 +392,35 @@ class Loader {
     }
   }
 
+  // A plugin listed by the diagram: loaded only as the policy allows (plugins are code).
+  void use_plugin(const std::string& lib, const std::string& ptr) {
+    if (lib.find('\0') != std::string::npos) {
+      problem(ptr, "the path contains a NUL byte", "");
+      return;
+    }
+    switch (session_.options.plugins) {
+      case PluginPolicy::Never:
+        if (!plugin_loaded(lib)) session_.skipped_plugins.push_back(lib);
+        return;
+      case PluginPolicy::LoadedOnly:
+        if (plugin_loaded(lib)) return;
+        session_.refused_plugins = true;
+        problem(ptr,
+                "the diagram asks to load plugin " + quoted(lib) +
+                    ", which runs its code: not loaded without your consent",
+                "if you trust it: blocksim run --allow-plugins, or --plugin " + lib +
+                    "; in Python load(..., allow_plugins=True) or blocksim.load_plugin()");
+        return;
+      case PluginPolicy::Allow:
+        try {
+          load_plugin(lib);
+        } catch (const Error& e) {
+          problem(ptr, e.what(), "");
+        }
+        return;
+    }
+  }
+
   static std::string base_param(const std::string& p) { return p.substr(0, p.find('[')); }
 
   void add_subsystem(const Json& b, const std::string& ptr, const std::string& who,
@@ -317,8 +428,20 @@ class Loader {
                      ParameterTable& params, const std::vector<std::string>& stack,
                      DiagramFile& out, int depth, std::set<std::string>& failed) {
     failed.insert(name);  // until it is built
-    if (depth >= kMaxNesting) {
-      problem(ptr, who + ": subsystems nested deeper than " + std::to_string(kMaxNesting), "");
+    if (depth >= kMaxSubsystemDepth) {
+      problem(ptr, who + ": subsystems nested deeper than " + std::to_string(kMaxSubsystemDepth),
+              "flatten some levels of the hierarchy");
+      return;
+    }
+    const LoadLimits& limits = session_.options.limits;
+    if (++session_.instances > limits.max_subsystem_instances) {
+      if (session_.instances == limits.max_subsystem_instances + 1)  // once, not per instance
+        problem(ptr,
+                who + ": more than " + std::to_string(limits.max_subsystem_instances) +
+                    " subsystem instances in this load (at " + instance_path_ + name + ", files " +
+                    chain(stack) + ")",
+                "a subsystem file included many times over multiplies: reduce the fan-out, or "
+                "raise LoadLimits::max_subsystem_instances");
       return;
     }
     const bool has_file = b.contains("file"), has_inline = b.contains("diagram");
@@ -338,7 +461,7 @@ class Loader {
         return;
       }
     }
-    Json inner_doc;
+    std::shared_ptr<const Json> inner_doc;
     std::string inner_file = file_, inner_prefix, inner_dir = base_dir;
     ParameterTable scope;  // files see only their own table; inline diagrams see ours too
     std::vector<std::string> inner_stack = stack;
@@ -348,38 +471,47 @@ class Loader {
         return;
       }
       const std::string path = join_path(base_dir, b["file"]);
-      if (std::find(stack.begin(), stack.end(), path) != stack.end()) {
-        std::string chain;
-        for (const auto& s : stack) chain += s + " -> ";
-        problem(ptr + "/file", who + ": subsystem file includes itself: " + chain + path,
+      const std::string where = file_ + ":" + prefix_ + ptr + "/file";
+      if (path.find('\0') != std::string::npos) {
+        problem(ptr + "/file", who + ": the path contains a NUL byte", "");
+        return;
+      }
+      const std::string key = canonical(path);  // ./a.json, a.json and a symlink are one file
+      if (!key.empty() && std::find(stack.begin(), stack.end(), key) != stack.end()) {
+        problem(ptr + "/file",
+                who + ": subsystem file includes itself: " + chain(stack) + " -> " + key,
                 "a diagram cannot contain itself");
         return;
       }
-      const std::size_t before = problems_.size();
-      if (!read(path, file_ + ":" + prefix_ + ptr + "/file", inner_doc)) {
-        if (problems_.size() > before) problems_.back() = problems_.back() + " (" + who + ")";
-        return;
-      }
+      inner_doc = read(path, where, who);
+      if (!inner_doc) return;
       inner_file = path;
       inner_dir = dir_of(path);
-      inner_stack.push_back(path);
+      inner_stack.push_back(key);
     } else {
-      inner_doc = b["diagram"];
+      inner_doc = std::shared_ptr<const Json>(&b["diagram"], [](const Json*) {});  // not owned
       inner_prefix = prefix_ + ptr + "/diagram";
       scope = params;
     }
     DiagramFile inner;
-    Loader sub(registry_, problems_);
-    const std::size_t before = problems_.size();
-    sub.build(inner_doc, inner_file, inner_prefix, inner_dir, scope, overrides, inner_stack, inner,
+    Loader sub(session_);
+    sub.instance_path_ = instance_path_ + name + "/";
+    const std::size_t before = session_.total_problems;
+    sub.build(*inner_doc, inner_file, inner_prefix, inner_dir, scope, overrides, inner_stack, inner,
               depth + 1);
-    if (problems_.size() > before) return;
+    if (session_.total_problems > before) return;
     try {
       out.diagram.add_subsystem(name, inner.diagram);
       failed.erase(name);
     } catch (const Error& e) {
       problem(ptr, e.what(), "");
     }
+  }
+
+  static std::string chain(const std::vector<std::string>& stack) {
+    std::string text;
+    for (const auto& f : stack) text += (text.empty() ? "" : " -> ") + f;
+    return text;
   }
 
   void add_connection(const Json& c, const std::string& ptr, Diagram& d,
@@ -451,10 +583,12 @@ class Loader {
     }
   }
 
+  Session& session_;
   const Registry& registry_;
   std::vector<std::string>& problems_;
   std::string file_;
-  std::string prefix_;  // JSON pointer of this document inside its file (inline subsystems)
+  std::string prefix_;         // JSON pointer of this document inside its file (inline subsystems)
+  std::string instance_path_;  // "" at the top, "a/b/" inside subsystems a and b
 };
 
 void apply_block_overrides(DiagramFile& f, const std::vector<Override>& block_overrides,
@@ -493,34 +627,39 @@ void apply_block_overrides(DiagramFile& f, const std::vector<Override>& block_ov
 }
 
 DiagramFile finish(const Json& doc, const std::string& origin, const std::string& base_dir,
-                   const std::vector<Override>& overrides, const Registry& registry,
-                   std::vector<std::string>& problems, const std::string& path) {
+                   Session& session, const std::string& path) {
   Json param_overrides = Json::object();
   std::vector<Override> block_overrides;
-  for (const auto& o : overrides) {
+  for (const auto& o : session.options.overrides) {
     if (o.target.find('.') == std::string::npos)
       param_overrides[o.target] = o.value;
     else
       block_overrides.push_back(o);
   }
+  auto& problems = session.problems;
   DiagramFile out;
   out.path = path;
-  Loader loader(registry, problems);
-  loader.build(doc, origin, "", base_dir, {}, param_overrides, {path}, out, 0);
-  if (problems.empty()) apply_block_overrides(out, block_overrides, registry, problems);
-  if (problems.empty()) {
+  Loader loader(session);
+  const std::string self = path.empty() ? "" : canonical(path);
+  loader.build(doc, origin, "", base_dir, {}, param_overrides,
+               self.empty() ? std::vector<std::string>{} : std::vector<std::string>{self}, out, 0);
+  if (problems.empty()) apply_block_overrides(out, block_overrides, session.registry, problems);
+  out.unchecked = session.unchecked;
+  if (problems.empty() && out.unchecked.empty()) {
     try {
       const Model check(out.diagram);  // unconnected inputs, algebraic loops
     } catch (const Error& e) {
       problems.push_back(origin + ": " + e.what());
     }
   }
+  const std::size_t total = std::max(session.total_problems, problems.size());
   if (!problems.empty()) {
-    std::string msg = problems.size() == 1
-                          ? problems[0]
-                          : std::to_string(problems.size()) + " problems in " + origin + ":";
-    if (problems.size() > 1)
+    std::string msg =
+        total == 1 ? problems[0] : std::to_string(total) + " problems in " + origin + ":";
+    if (total > 1)
       for (const auto& p : problems) msg += "\n  " + p;
+    if (total > problems.size())
+      msg += "\n  ... and " + std::to_string(total - problems.size()) + " more";
     throw DiagramError(msg);
   }
   return out;
@@ -536,27 +675,49 @@ Override parse_override(const std::string& text) {
   o.target = text.substr(0, eq);
   const std::string value = text.substr(eq + 1);
   try {
-    o.value = Json::parse(value);
-  } catch (const Json::parse_error&) {
+    o.value = parse_json_text(value, "--set");
+  } catch (const DiagramError&) {
     o.value = value;  // an expression or a bare string
   }
   return o;
 }
 
+DiagramFile load_diagram_file(const std::string& path, const LoadOptions& options,
+                              const Registry& registry) {
+  Session session(registry, options);
+  Loader reader(session);
+  const auto doc = reader.read(path, path);
+  if (!doc) throw DiagramError(session.problems.front());
+  return finish(*doc, path, dir_of(path), session, path);
+}
+
 DiagramFile load_diagram_file(const std::string& path, const std::vector<Override>& overrides,
                               const Registry& registry) {
-  std::vector<std::string> problems;
-  Loader reader(registry, problems);
-  Json doc;
-  if (!reader.read(path, path, doc)) throw DiagramError(problems.front());
-  return finish(doc, path, dir_of(path), overrides, registry, problems, path);
+  LoadOptions options;
+  options.overrides = overrides;
+  return load_diagram_file(path, options, registry);
+}
+
+DiagramFile load_diagram_json(const Json& doc, const std::string& origin,
+                              const std::string& base_dir, const LoadOptions& options,
+                              const Registry& registry) {
+  Session session(registry, options);
+  return finish(doc, origin, base_dir, session, "");
 }
 
 DiagramFile load_diagram_json(const Json& doc, const std::string& origin,
                               const std::string& base_dir, const std::vector<Override>& overrides,
                               const Registry& registry) {
-  std::vector<std::string> problems;
-  return finish(doc, origin, base_dir, overrides, registry, problems, "");
+  LoadOptions options;
+  options.overrides = overrides;
+  return load_diagram_json(doc, origin, base_dir, options, registry);
+}
+
+Json parse_json_text(const std::string& text, const std::string& origin) {
+  Json out;
+  JsonReadError err;
+  if (!read_json(text, out, err)) throw DiagramError(origin + ":" + err.where + ": " + err.what);
+  return out;
 }
 
 }  // namespace blocksim

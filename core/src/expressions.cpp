@@ -2,6 +2,7 @@
 
 #include <muParser.h>
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 
@@ -23,7 +24,39 @@ double* collect_unknown(const mu::char_type* name, void* user) {
   return &u->storage.back();
 }
 
+// Names that mean something to expressions already: a parameter must not hide them.
+const std::vector<std::string>& reserved_names() {
+  static const std::vector<std::string> names = {
+      "pi",   "e",     "inf",  "nan",  "Infinity", "NaN",  "sin",   "cos",   "tan",
+      "asin", "acos",  "atan", "sinh", "cosh",     "tanh", "asinh", "acosh", "atanh",
+      "log2", "log10", "log",  "ln",   "exp",      "sqrt", "sign",  "rint",  "abs",
+      "min",  "max",   "sum",  "avg",  "true",     "false"};
+  return names;
+}
+
+// muParser accepts "a = 3" (assignment) and "3, 4" (several results): neither is a value.
+void check_single_value(const std::string& expression) {
+  for (std::size_t i = 0; i < expression.size(); ++i) {
+    const char c = expression[i];
+    const char prev = i ? expression[i - 1] : ' ';
+    const char next = i + 1 < expression.size() ? expression[i + 1] : ' ';
+    if (c == '=' && prev != '=' && prev != '<' && prev != '>' && prev != '!' && next != '=')
+      throw ParamError("", "\"" + expression.substr(0, 80) + "\" is an assignment",
+                       "an expression gives a value; write the value itself");
+  }
+}
+
 }  // namespace
+
+void check_parameter_name(const std::string& name) {
+  const auto& r = reserved_names();
+  if (std::find(r.begin(), r.end(), name) != r.end())
+    throw ParamError("",
+                     "parameter name \"" + name +
+                         "\" would hide the built-in constant or "
+                         "function of that name",
+                     "choose another name");
+}
 
 void ParameterTable::define(const std::string& name, Json value) {
   raw_[name] = std::move(value);
@@ -42,15 +75,23 @@ Json ParameterTable::value(const std::string& name) {
   if (it == raw_.end())
     throw ParamError("", "unknown parameter \"" + name + "\"", suggestion_hint(name, names()));
   if (busy_[name]) throw ParamError("", "parameter \"" + name + "\" is defined in terms of itself");
+  if (depth_ >= kMaxDependencyDepth)
+    throw ParamError("",
+                     "parameter \"" + name + "\" depends on a chain of more than " +
+                         std::to_string(kMaxDependencyDepth) + " other parameters",
+                     "define some of them as numbers");
   busy_[name] = true;
+  ++depth_;
   Json v;
   try {
     v = resolve(it->second);
   } catch (...) {
     busy_[name] = false;
+    --depth_;
     throw;
   }
   busy_[name] = false;
+  --depth_;
   done_[name] = v;
   return v;
 }
@@ -63,8 +104,14 @@ double ParameterTable::evaluate(const std::string& expression) {
     p.DefineConst("e", M_E);
     Unknowns unknowns;
     p.SetVarFactory(collect_unknown, &unknowns);
+    check_single_value(expression);
     p.SetExpr(expression);
     p.Eval();  // parses, creating every unknown name through the factory
+    if (p.GetNumResults() != 1)
+      throw ParamError("",
+                       "\"" + expression.substr(0, 80) + "\" gives " +
+                           std::to_string(p.GetNumResults()) + " values, not one",
+                       "for a vector write a JSON array: [3, 4]");
     std::map<std::string, double> values;
     for (const auto& name : unknowns.names) {
       const Json v = value(name);

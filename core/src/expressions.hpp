@@ -9,6 +9,9 @@
 
 namespace blocksim {
 
+// Throws ParamError for names that would hide a built-in constant or function (pi, e, sin...).
+void check_parameter_name(const std::string& name);
+
 class ParameterTable {
  public:
   // Values: numbers, arrays, or expression strings of other entries.
@@ -27,7 +30,9 @@ class ParameterTable {
 
  private:
   std::map<std::string, Json> raw_, done_;
+  static constexpr int kMaxDependencyDepth = 256;  // value() recurses along a dependency chain
   std::map<std::string, bool> busy_;
+  int depth_ = 0;
 };
 
 }  // namespace blocksim

@@ -10,11 +10,24 @@
 #include "blocksim/errors.hpp"
 
 namespace blocksim {
+namespace {
+
+std::mutex mutex;
+std::set<std::string> loaded;  // canonical paths
+
+}  // namespace
+
+bool plugin_loaded(const std::string& path) {
+  char resolved[PATH_MAX];
+  if (path.find('\0') != std::string::npos || !realpath(path.c_str(), resolved)) return false;
+  const std::lock_guard<std::mutex> lock(mutex);
+  return loaded.count(resolved) != 0;
+}
 
 void load_plugin(const std::string& path) {
-  static std::mutex mutex;
-  static std::set<std::string> loaded;
   const std::lock_guard<std::mutex> lock(mutex);
+  if (path.find('\0') != std::string::npos)
+    throw Error("plugin path contains a NUL byte", "check the path string");
   char resolved[PATH_MAX];
   if (!realpath(path.c_str(), resolved))
     throw Error("plugin \"" + path + "\": no such file",

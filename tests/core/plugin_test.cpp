@@ -31,10 +31,12 @@ TEST(Plugin, DiagramPluginsListLoadsRelativeToTheFile) {
       {"plugins", {TEST_GOOD_PLUGIN}},
       {"blocks", {{{"name", "c"}, {"type", "Constant"}}, {{"name", "x"}, {"type", "TestDoubler"}}}},
       {"connections", Json::array({Json::array({"c.y", "x.u"})})}};
-  EXPECT_NO_THROW(load_diagram_json(doc, "inline"));
+  LoadOptions allow;
+  allow.plugins = PluginPolicy::Allow;
+  EXPECT_NO_THROW(load_diagram_json(doc, "inline", ".", allow));
   const Json bad = {
       {"version", 1}, {"plugins", {"missing/libnothing.so"}}, {"blocks", Json::array()}};
-  EXPECT_THROW_MSG(load_diagram_json(bad, "inline.json", "/some/dir"), DiagramError,
+  EXPECT_THROW_MSG(load_diagram_json(bad, "inline.json", "/some/dir", allow), DiagramError,
                    "inline.json:/plugins/0",
                    "plugin \"/some/dir/missing/libnothing.so\": no such file");
 }

@@ -22,6 +22,27 @@ struct Override {
 };
 Override parse_override(const std::string& text);  // throws ParamError
 
+// What loading does with a diagram's "plugins" list. Plugins are code: nothing is executed
+// without the user's consent.
+enum class PluginPolicy {
+  LoadedOnly,  // use plugins already loaded (--plugin, load_plugin()); any other is an error
+  Allow,       // load them (--allow-plugins, allow_plugins=True)
+  Never,       // validate: load none; blocks of unknown types are listed as not checked
+};
+
+// Limits on what one load may build, checked before the work they protect.
+struct LoadLimits {
+  long max_blocks = 200000;  // blocks in all subsystem instances together
+  long max_subsystem_instances = 20000;
+  std::size_t max_file_bytes = 64u << 20;
+};
+
+struct LoadOptions {
+  std::vector<Override> overrides;
+  PluginPolicy plugins = PluginPolicy::LoadedOnly;
+  LoadLimits limits;
+};
+
 struct DiagramFile {
   Diagram diagram;
   SimOptions options;  // from "simulation" and "log"
@@ -30,16 +51,26 @@ struct DiagramFile {
   std::vector<std::string> plugins;  // as resolved paths
   Json metadata;                     // free data the engine ignores (layout, authors...)
   std::string path;                  // "" when loaded from a JSON value
+  // With PluginPolicy::Never: what could not be checked without loading plugins.
+  std::vector<std::string> unchecked;
 };
 
 // Throws DiagramError listing every problem found ("N problems in FILE:" then one per line).
+DiagramFile load_diagram_file(const std::string& path, const LoadOptions& options,
+                              const Registry& registry = default_registry());
 DiagramFile load_diagram_file(const std::string& path, const std::vector<Override>& overrides = {},
                               const Registry& registry = default_registry());
 // `origin` names the document in messages; relative "file" references resolve from `base_dir`.
 DiagramFile load_diagram_json(const Json& doc, const std::string& origin,
+                              const std::string& base_dir, const LoadOptions& options,
+                              const Registry& registry = default_registry());
+DiagramFile load_diagram_json(const Json& doc, const std::string& origin,
                               const std::string& base_dir = ".",
                               const std::vector<Override>& overrides = {},
                               const Registry& registry = default_registry());
+// Parses JSON text strictly (nesting depth, duplicate keys, number range; see json_reader.hpp);
+// throws DiagramError "ORIGIN:line:column: ...".
+Json parse_json_text(const std::string& text, const std::string& origin);
 
 // The diagram (subsystems inline, parameters evaluated) with its simulation settings.
 Json diagram_to_json(const Diagram& diagram, const SimOptions* options = nullptr,

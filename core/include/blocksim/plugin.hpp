@@ -1,5 +1,7 @@
 // Plugins: shared libraries that add block types, loaded at run time from a diagram's
-// "plugins" list, `blocksim run --plugin`, or `blocksim.load_plugin()` in Python.
+// "plugins" list, `blocksim run --plugin`, or `blocksim.load_plugin()` in Python. Loading one
+// runs its code: a diagram's list is loaded only with the user's consent (PluginPolicy in
+// diagram_file.hpp); see "Security" in docs/diagram-format.md.
 //
 // A plugin defines one versioned entry point (use the macro, or blocksim_add_plugin() in CMake):
 //
@@ -36,5 +38,7 @@ namespace blocksim {
 // Throws Error for a missing file, a library without the entry points, an ABI mismatch, or a
 // block type that clashes with one already registered.
 void load_plugin(const std::string& path);
+// True when `path` names a library load_plugin() has loaded (compared as canonical paths).
+bool plugin_loaded(const std::string& path);
 
 }  // namespace blocksim
