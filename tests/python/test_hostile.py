@@ -1,0 +1,198 @@
+"""Hostile and unusual input through the CLI: every case ends in a located error (exit 2), a
+clean simulation failure (exit 1) or a correct run (exit 0), never a crash or a hang."""
+import csv
+import json
+import math
+import os
+import subprocess
+import time
+
+import pytest
+
+from conftest import BUILD, ROOT
+
+DIAGRAMS = ROOT / "diagrams"
+PLUGIN = BUILD / "tests" / "libtest_good_plugin.so"
+
+
+def run(cli, *args, timeout=30):
+    return subprocess.run([cli, *map(str, args)], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def write(path, doc):
+    path.write_text(json.dumps(doc))
+    return path
+
+
+def columns(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return {name: [float(r[i]) for r in rows[1:]] for i, name in enumerate(rows[0])}
+
+
+# --- structure ---------------------------------------------------------------------------
+
+def test_controller_and_plant_subsystems_in_feedback_equal_the_flat_loop(cli, tmp_path):
+    r = run(cli, "run", DIAGRAMS / "subsystem_feedback.json", "--out", tmp_path / "sub.csv", "-q")
+    assert r.returncode == 0, r.stderr
+    flat = {
+        "version": 1,
+        "blocks": [
+            {"name": "ref", "type": "Step", "params": {"time": 0}},
+            {"name": "pid", "type": "PID", "params": {"kp": 4, "ki": 3}},
+            {"name": "lag", "type": "TransferFunction", "params": {"num": [1], "den": [0.5, 1]}},
+        ],
+        "connections": [["ref.y", "pid.r"], ["pid.u", "lag.u"], ["lag.y", "pid.y"]],
+        "simulation": {"t_end": 4, "output_step": 0.05, "rtol": 1e-9, "atol": 1e-12},
+        "log": ["lag.y", "pid.u"],
+    }
+    r = run(cli, "run", write(tmp_path / "flat.json", flat), "--out", tmp_path / "flat.csv", "-q")
+    assert r.returncode == 0, r.stderr
+    sub, ref = columns(tmp_path / "sub.csv"), columns(tmp_path / "flat.csv")
+    assert sub["plant.y"] == ref["lag.y"]  # bit-identical
+    assert sub["ctrl.u"] == ref["pid.u"]
+    # Closed loop (8 s + 6) / (s^2 + 10 s + 6), step response by partial fractions.
+    p1, p2 = -5 + math.sqrt(19), -5 - math.sqrt(19)
+    for t, y in zip(sub["t"], sub["plant.y"]):
+        exact = (1 + (8 * p1 + 6) / (p1 * (p1 - p2)) * math.exp(p1 * t)
+                 + (8 * p2 + 6) / (p2 * (p2 - p1)) * math.exp(p2 * t))
+        assert abs(y - exact) < 1e-7
+
+
+def test_feedback_between_subsystem_files_two_levels_deep(cli, tmp_path):
+    (tmp_path / "ctrl.json").write_text((DIAGRAMS / "subsystems" / "pi_controller.json").read_text())
+    (tmp_path / "lag.json").write_text((DIAGRAMS / "subsystems" / "first_order_lag.json").read_text())
+    loop = {"version": 1, "blocks": [
+        {"name": "r", "type": "Inport"},
+        {"name": "ctrl", "type": "Subsystem", "file": "ctrl.json", "params": {"kp": 4, "ki": 3}},
+        {"name": "plant", "type": "Subsystem", "file": "lag.json", "params": {"tau": 0.5}},
+        {"name": "y", "type": "Outport"}],
+        "connections": [["r.y", "ctrl.r"], ["ctrl.u", "plant.u"], ["plant.y", "ctrl.y"],
+                        ["plant.y", "y.u"]]}
+    write(tmp_path / "loop.json", loop)
+    top = {"version": 1, "blocks": [
+        {"name": "ref", "type": "Step", "params": {"time": 0}},
+        {"name": "loop", "type": "Subsystem", "file": "loop.json"}],
+        "connections": [["ref.y", "loop.r"]],
+        "simulation": {"t_end": 4, "output_step": 0.05, "rtol": 1e-9, "atol": 1e-12},
+        "log": ["loop.y"]}
+    r = run(cli, "run", write(tmp_path / "top.json", top), "--out", tmp_path / "top.csv", "-q")
+    assert r.returncode == 0, r.stderr
+    r = run(cli, "run", DIAGRAMS / "subsystem_feedback.json", "--out", tmp_path / "sub.csv", "-q")
+    assert columns(tmp_path / "top.csv")["loop.y"] == columns(tmp_path / "sub.csv")["plant.y"]
+
+
+def test_json_nested_100000_deep_is_refused_at_once(cli, tmp_path):
+    f = tmp_path / "deep.json"
+    f.write_text('{"version": 1, "blocks": ' + "[" * 100000 + "]" * 100000 + "}")
+    r = run(cli, "validate", f)
+    assert r.returncode == 2
+    assert "deep.json:1:" in r.stderr and "nested deeper than 256" in r.stderr
+
+
+# --- files -------------------------------------------------------------------------------
+
+def test_a_fifo_is_refused_without_blocking(cli, tmp_path):
+    fifo = tmp_path / "pipe.json"
+    os.mkfifo(fifo)
+    for cmd in ("validate", "run"):
+        r = run(cli, cmd, fifo, timeout=10)  # blocking on the FIFO would time out
+        assert r.returncode == 2 and "not a regular file" in r.stderr, r.stderr
+    top = write(tmp_path / "top.json", {"version": 1, "blocks": [
+        {"name": "s", "type": "Subsystem", "file": "pipe.json"}]})
+    r = run(cli, "validate", top, timeout=10)
+    assert r.returncode == 2 and "top.json:/blocks/0/file" in r.stderr
+    assert "not a regular file" in r.stderr
+
+
+@pytest.mark.parametrize("path,why", [("/dev/zero", "not a regular file"),
+                                      ("/dev/null", "not a regular file"),
+                                      ("/tmp", "is a directory")])
+def test_devices_and_directories_are_refused(cli, path, why):
+    r = run(cli, "validate", path, timeout=10)
+    assert r.returncode == 2 and why in r.stderr, r.stderr
+
+
+def test_size_limit_is_checked_before_reading(cli, tmp_path):
+    big = tmp_path / "big.json"
+    with open(big, "wb") as f:  # sparse: 65 MiB that were never written
+        f.truncate(65 << 20)
+    start = time.monotonic()
+    r = run(cli, "validate", big)
+    assert r.returncode == 2 and "more than the limit of 67108864" in r.stderr
+    assert time.monotonic() - start < 5
+
+
+def test_symlink_to_itself_is_self_inclusion(cli, tmp_path):
+    a = write(tmp_path / "a.json", {"version": 1, "blocks": [
+        {"name": "s", "type": "Subsystem", "file": "link.json"}]})
+    os.symlink(a, tmp_path / "link.json")
+    r = run(cli, "validate", a)
+    assert r.returncode == 2
+    assert "a.json:/blocks/0/file" in r.stderr and "includes itself" in r.stderr
+
+
+def test_fan_out_bomb_is_stopped_well_under_a_second(cli):
+    start = time.monotonic()
+    r = run(cli, "validate", ROOT / "tests" / "bad_diagrams" / "bomb_0.json")
+    elapsed = time.monotonic() - start
+    assert r.returncode == 2 and "more than 20000 subsystem instances" in r.stderr
+    assert elapsed < 3, elapsed  # about 0.2 s on the 2-core CI machine
+
+
+# --- cost --------------------------------------------------------------------------------
+
+def test_wide_fan_out_and_high_order_transfer_function_validate_quickly(cli, tmp_path):
+    n = 100000
+    fan = {"version": 1,
+           "blocks": [{"name": "c", "type": "Constant"}]
+           + [{"name": f"g{i}", "type": "Gain"} for i in range(n)],
+           "connections": [{"from": "c.y", "to": [f"g{i}.u" for i in range(n)]}]}
+    tf = {"version": 1, "blocks": [
+        {"name": "u", "type": "Step"},
+        {"name": "tf", "type": "TransferFunction",
+         "params": {"num": [1.0], "den": [1.0] + [1e-3] * 3000}}],
+        "connections": [["u.y", "tf.u"]]}
+    for doc, name in ((fan, "fan.json"), (tf, "tf.json")):
+        start = time.monotonic()
+        r = run(cli, "validate", write(tmp_path / name, doc))
+        elapsed = time.monotonic() - start
+        assert r.returncode == 0, r.stderr
+        assert elapsed < 6, (name, elapsed)  # about 0.7 s and 0.15 s on the CI machine
+
+
+# --- plugins -----------------------------------------------------------------------------
+
+@pytest.fixture()
+def plugin_diagram(tmp_path):
+    assert PLUGIN.exists(), PLUGIN
+    return write(tmp_path / "uses_plugin.json", {
+        "version": 1, "plugins": [str(PLUGIN)],
+        "blocks": [{"name": "c", "type": "Constant", "params": {"value": 3}},
+                   {"name": "x", "type": "TestDoubler"}],
+        "connections": [["c.y", "x.u"]],
+        "simulation": {"t_end": 1, "output_step": 0.5}})
+
+
+def test_validate_never_loads_plugins(cli, plugin_diagram):
+    r = run(cli, "validate", plugin_diagram)
+    assert r.returncode == 0, r.stderr
+    assert "1 blocks not checked" in r.stdout
+    assert 'block "x" (type TestDoubler): not checked' in r.stdout
+    assert str(PLUGIN) in r.stdout and "validate does not load" in r.stdout
+
+
+def test_run_needs_consent_to_load_a_diagrams_plugins(cli, plugin_diagram, tmp_path):
+    r = run(cli, "run", plugin_diagram, "-q")
+    assert r.returncode == 2
+    assert "uses_plugin.json:/plugins/0" in r.stderr and str(PLUGIN) in r.stderr
+    assert "--allow-plugins" in r.stderr
+    out = tmp_path / "r.json"
+    r = run(cli, "run", "--allow-plugins", plugin_diagram, "-q", "--out", out)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(out.read_text())["signals"]["x.y"][-1] == 6.0
+    r = run(cli, "--plugin", PLUGIN, "run", plugin_diagram, "-q")  # named by the user: consent
+    assert r.returncode == 0, r.stderr
+    r = run(cli, "--plugin", PLUGIN, "validate", plugin_diagram)
+    assert r.returncode == 0 and r.stdout.strip().endswith(": ok"), r.stdout
