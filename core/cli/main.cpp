@@ -1,16 +1,19 @@
 // The blocksim command-line tool.
 //   blocksim run FILE [--set NAME=VALUE]... [--t-end T] [--out results.csv|.json] [--log SIG]...
+//                     [--timeout S]
 //   blocksim validate FILE...
 //   blocksim describe [TYPE] [--markdown] [--json-schema]
 //   blocksim graph FILE
 //   blocksim stepinfo FILE --signal S --final F [--t-step T] [--derivative S] [--json]
 //   blocksim identify FILE --signal S --final F [--t-step T] [--dead-time T] [--fit-delay]
 //   blocksim deovershoot FILE --reference REF --output S [--output-derivative S] --out NEW.json
-// Exit codes: 0 ok, 1 simulation failure (partial results still written), 2 invalid input.
+// Exit codes: 0 ok, 1 simulation failure (partial results still written), 2 invalid input,
+// 130 interrupted by Ctrl-C (SIGINT) during `run` (partial results still written).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -26,7 +29,22 @@ namespace {
 
 using namespace blocksim;
 
-constexpr int kOk = 0, kSimulationFailed = 1, kInvalidInput = 2;
+constexpr int kOk = 0, kSimulationFailed = 1, kInvalidInput = 2, kInterrupted = 130;
+
+// Set by the SIGINT handler, read by the run's interrupt callback (SimOptions::interrupt).
+volatile std::sig_atomic_t g_interrupted = 0;
+
+extern "C" void on_sigint(int) { g_interrupted = 1; }
+
+// Ctrl-C stops the run cleanly (partial results written). The handler is one-shot
+// (SA_RESETHAND): a second Ctrl-C kills the process the default way.
+void catch_sigint() {
+  struct sigaction sa {};
+  sa.sa_handler = on_sigint;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+}
 
 std::vector<Override> parse_overrides(const std::vector<std::string>& sets) {
   std::vector<Override> out;
@@ -49,12 +67,23 @@ std::function<void(double)> progress_bar(double t0, double t1) {
   };
 }
 
+void write_partial(const SolverError& e, const std::string& out, const char* before) {
+  if (out.empty() || !e.partial_result()) return;
+  e.partial_result()->write(out);
+  std::fprintf(stderr, "wrote the %zu samples logged before the %s to %s\n",
+               e.partial_result()->t.size(), before, out.c_str());
+}
+
 int run(const std::string& file, const std::vector<std::string>& sets, double t_end,
-        const std::string& out, const std::vector<std::string>& log, bool quiet) {
+        const double* timeout, const std::string& out, const std::vector<std::string>& log,
+        bool quiet) {
   DiagramFile df = load_diagram_file(file, parse_overrides(sets));
   if (t_end > 0) df.options.t_end = t_end;
+  if (timeout) df.options.timeout = *timeout;
   if (!log.empty()) df.options.log = log;
   if (!quiet) df.options.progress = progress_bar(df.options.t_start, df.options.t_end);
+  df.options.interrupt = [] { return g_interrupted != 0; };
+  catch_sigint();
   try {
     const Result r = simulate(df.diagram, df.options);
     if (!out.empty()) r.write(out);
@@ -65,13 +94,13 @@ int run(const std::string& file, const std::vector<std::string>& sets, double t_
           r.stats.rhs_evals, r.stats.zero_crossings + r.stats.time_events,
           out.empty() ? "" : ", wrote ", out.c_str());
     return kOk;
+  } catch (const Interrupted& e) {
+    std::fprintf(stderr, "\n%s\n", e.what());  // "interrupted at t = ..."
+    write_partial(e, out, "interruption");
+    return kInterrupted;
   } catch (const SolverError& e) {
     std::fprintf(stderr, "\nsimulation failed: %s\n", e.what());
-    if (!out.empty() && e.partial_result()) {
-      e.partial_result()->write(out);
-      std::fprintf(stderr, "wrote the %zu samples logged before the failure to %s\n",
-                   e.partial_result()->t.size(), out.c_str());
-    }
+    write_partial(e, out, "failure");
     return kSimulationFailed;
   }
 }
@@ -238,13 +267,15 @@ int main(int argc, char** argv) {
 
   std::string file, out;
   std::vector<std::string> sets, log, files;
-  double t_end = 0;
+  double t_end = 0, timeout = 0;
   bool quiet = false;
   auto* run_cmd = app.add_subcommand("run", "simulate a diagram file");
   run_cmd->add_option("file", file, "diagram (.json)")->required();
   run_cmd->add_option("--set", sets,
                       "override: NAME=VALUE (diagram parameter) or BLOCK.PARAM=VALUE");
   run_cmd->add_option("--t-end", t_end, "final time (overrides the diagram's)");
+  run_cmd->add_option("--timeout", timeout,
+                      "wall-clock budget in seconds, 0: none (overrides the diagram's)");
   run_cmd->add_option("--out", out, "write results: .csv or .json");
   run_cmd->add_option("--log", log, "signals to log (\"block.port\" or \"block\")");
   run_cmd->add_flag("-q,--quiet", quiet, "no progress or summary");
@@ -297,7 +328,9 @@ int main(int argc, char** argv) {
 
   try {
     for (const auto& p : plugins) load_plugin(p);
-    if (*run_cmd) return run(file, sets, t_end, out, log, quiet);
+    if (*run_cmd)
+      return run(file, sets, t_end, run_cmd->count("--timeout") ? &timeout : nullptr, out, log,
+                 quiet);
     if (*validate_cmd) {
       int status = kOk;
       for (const auto& f : files) {

@@ -189,7 +189,9 @@ Json diagram_json_schema(const Registry& r) {
                 {"output_times", defs["vector"]},
                 {"log_steps", {{"type", "boolean"}}},
                 {"log_events", {{"type", "boolean"}}},
-                {"max_consecutive_events", num}}}};
+                {"max_consecutive_events", num},
+                {"max_samples", num},
+                {"timeout", num}}}};
   return {{"$schema", "http://json-schema.org/draft-07/schema#"},
           {"title", "blocksim diagram (format version 1)"},
           {"type", "object"},

@@ -58,6 +58,8 @@ ParamError::ParamError(std::string param, std::string what, std::string hint)
 SolverError::SolverError(std::string what, std::string hint, double time)
     : Error(std::move(what), std::move(hint)), time_(time) {}
 
+Interrupted::Interrupted(std::string what, double time) : SolverError(std::move(what), "", time) {}
+
 std::string describe_block(const std::string& name, const std::string& type) {
   std::string s = "block \"" + name + "\"";
   if (!type.empty()) s += " (type " + type + ")";

@@ -1,9 +1,12 @@
 #include "blocksim/simulator.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <memory>
+#include <new>
 #include <sstream>
+#include <stdexcept>
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/errors.hpp"
@@ -18,6 +21,26 @@ std::string fmt_time(double t) {
   os.precision(10);
   os << t;
   return os.str();
+}
+
+// %g with `precision` digits, without the exponent's plus sign and leading zeros: 1e13, 1e-12.
+std::string fmt_num(double x, int precision = 6) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << x;
+  std::string s = os.str();
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  std::string exp = s.substr(e + 1);
+  const bool neg = !exp.empty() && exp[0] == '-';
+  if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) exp.erase(0, 1);
+  exp.erase(0, std::min(exp.find_first_not_of('0'), exp.size() - 1));
+  return s.substr(0, e) + "e" + (neg ? "-" : "") + exp;
+}
+
+// A count in a message: exact below a million, else three digits (1e13 samples).
+std::string fmt_count(double n) {
+  return n < 1e6 ? std::to_string(static_cast<long>(n)) : fmt_num(n, 3);
 }
 
 // True when no value is NaN or infinite (x * 0 is NaN exactly for those; the loop vectorises).
@@ -36,24 +59,10 @@ SolverStats merge_stats(const SolverStats& events, const SolverStats& solver) {
   return s;
 }
 
-void check_options(const SimOptions& o) {
-  auto need = [](bool ok, const char* name, const std::string& what) {
-    if (!ok) throw ParamError(name, what);
-  };
-  need(std::isfinite(o.t_start), "t_start", "must be finite");
-  need(std::isfinite(o.t_end) && o.t_end > o.t_start, "t_end", "must be finite and > t_start");
-  need(o.rtol > 0 && o.rtol < 1, "rtol", "must be in (0, 1)");
-  need(o.atol > 0 && std::isfinite(o.atol), "atol", "must be > 0");
-  need(o.max_step >= 0, "max_step", "must be >= 0 (0: unlimited)");
-  need(o.initial_step >= 0, "initial_step", "must be >= 0 (0: automatic)");
-  need(o.max_steps > 0, "max_steps", "must be > 0");
-  need(o.output_step >= 0 && std::isfinite(o.output_step), "output_step", "must be >= 0");
-  need(o.max_consecutive_events > 0, "max_consecutive_events", "must be > 0");
-  for (double t : o.output_times) need(std::isfinite(t), "output_times", "must be finite");
-}
-
 // One run of a model: owns every mutable buffer, implements the ODE for CVODE, drives events.
 class Run final : public OdeSystem {
+  using Clock = std::chrono::steady_clock;
+
  public:
   Run(const Model& m, const SimOptions& o) : model_(m), opt_(o) {
     const int nx = std::max(1, m.num_states());  // CVODE needs N >= 1: a dummy state, dx = 0
@@ -101,19 +110,36 @@ class Run final : public OdeSystem {
         [&](const SampleClock& a, const SampleClock& b) { return rank[a.block] < rank[b.block]; });
     select_log();
     setup_output_grid();
+    watch_ = opt_.timeout > 0 || static_cast<bool>(opt_.interrupt);
+    last_poll_ = Clock::now();
+    if (opt_.timeout > 0)  // beyond ~3 years: no deadline (and no overflow of the clock's type)
+      deadline_ = opt_.timeout < 1e8 ? last_poll_ + std::chrono::duration_cast<Clock::duration>(
+                                                        std::chrono::duration<double>(opt_.timeout))
+                                     : Clock::time_point::max();
   }
 
   Result run();
 
   // --- OdeSystem ---
   int rhs(double t, const double* x, double* dx) override {
+    // One CVODE call may take thousands of steps: look at the clock from here too, every
+    // poll_stride_ evaluations. A negative return makes CVODE give up at once; loop() throws.
+    if (watch_ && (stop_ != Stop::None || (++polls_ >= poll_stride_ && poll_in_rhs(t)))) return -1;
     set_frame(t, x);
     if (!eval_outputs(false)) return 1;
     if (model_.num_states() == 0) {
       dx[0] = 0.0;
       return 0;
     }
-    for (const DerivStep& d : derivs_) d.block->calc_derivatives(*d.ctx, dx + d.offset);
+    const DerivStep* current = nullptr;
+    try {
+      for (const DerivStep& d : derivs_) {
+        current = &d;
+        d.block->calc_derivatives(*d.ctx, dx + d.offset);
+      }
+    } catch (...) {
+      rethrow_naming(current->flat);
+    }
     if (all_finite(dx, model_.num_states())) return 0;
     for (const DerivStep& d : derivs_)
       for (int i = 0, n = d.block->num_states(); i < n; ++i)
@@ -127,10 +153,7 @@ class Run final : public OdeSystem {
   int roots(double t, const double* x, double* g) override {
     set_frame(t, x);
     if (!eval_outputs(false)) return 1;
-    for (int b : model_.zc_blocks()) {
-      const FlatBlock& fb = model_.blocks()[b];
-      fb.block->calc_zero_crossings(contexts_[b], g + fb.zc_offset);
-    }
+    eval_zero_crossings(g);
     return 0;
   }
 
@@ -168,7 +191,15 @@ class Run final : public OdeSystem {
   // Evaluates every output in schedule order. `strict`: a non-finite value is an error now;
   // otherwise it is noted and reported as recoverable (CVODE retries with a smaller step).
   bool eval_outputs(bool strict) {
-    for (const EvalStep& e : eval_) e.block->calc_output(*e.ctx, e.port, e.y);
+    const EvalStep* current = nullptr;
+    try {  // free unless something throws: no work per block beyond remembering which one
+      for (const EvalStep& e : eval_) {
+        current = &e;
+        e.block->calc_output(*e.ctx, e.port, e.y);
+      }
+    } catch (...) {
+      rethrow_naming(current->flat);
+    }
     if (all_finite(signals_.data(), model_.signal_size())) return true;
     for (const EvalStep& e : eval_)  // the first in evaluation order is the origin
       if (!all_finite(e.y, e.width)) {
@@ -188,6 +219,80 @@ class Run final : public OdeSystem {
     nonfinite_ = describe_block(fb.path, fb.type) + ": " + what +
                  " is NaN or infinite at t = " + fmt_time(t);
     nonfinite_time_ = t;
+  }
+
+  // Inside a catch block: rethrows the exception a method of block b threw, naming the block.
+  // Exceptions that are not blocksim errors (std::runtime_error, std::bad_alloc, a Python
+  // error already converted by the binding) become SolverErrors.
+  [[noreturn]] void rethrow_naming(int b) {
+    const std::string who = describe_block(model_.blocks()[b].path, model_.blocks()[b].type);
+    try {
+      throw;
+    } catch (Error& e) {
+      e.add_context(who);
+      throw;
+    } catch (const std::bad_alloc&) {
+      throw SolverError(who + ": out of memory at t = " + fmt_time(frame_.t), "", frame_.t);
+    } catch (const std::exception& e) {
+      throw SolverError(who + ": " + e.what() + " (at t = " + fmt_time(frame_.t) + ")", "",
+                        frame_.t);
+    } catch (...) {
+      throw SolverError(who + ": unknown exception at t = " + fmt_time(frame_.t), "", frame_.t);
+    }
+  }
+
+  // Polls the deadline and the interrupt callback from the right-hand side. The stride adapts
+  // so that the clock is read about every 0.25-1 ms whatever one evaluation costs.
+  bool poll_in_rhs(double t) {
+    polls_ = 0;
+    const auto now = Clock::now();
+    const auto since = now - last_poll_;
+    last_poll_ = now;
+    if (since < std::chrono::microseconds(250)) {
+      if (poll_stride_ < 4096) poll_stride_ *= 2;
+    } else if (since > std::chrono::milliseconds(1) && poll_stride_ > 1) {
+      poll_stride_ /= 2;
+    }
+    return check_stop(t, now);
+  }
+
+  // True when the run must stop: the wall-clock budget is spent or the interrupt callback says
+  // so. Remembers why (stop_) for loop(), which throws.
+  bool check_stop(double t, Clock::time_point now) {
+    if (stop_ != Stop::None) return true;
+    if (now >= deadline_)
+      stop_ = Stop::Timeout;
+    else if (opt_.interrupt && opt_.interrupt())
+      stop_ = Stop::Interrupt;
+    else
+      return false;
+    stop_time_ = t;
+    return true;
+  }
+
+  [[noreturn]] void throw_stop() {
+    if (stop_ == Stop::Timeout)
+      throw SolverError("wall-clock timeout of " + fmt_num(opt_.timeout) +
+                            " s reached at t = " + fmt_time(stop_time_),
+                        "raise \"timeout\" (seconds; 0: none), or look for what makes the run "
+                        "slow (a stiff model with solver \"adams\", tight rtol, tiny max_step)",
+                        stop_time_);
+    throw Interrupted("interrupted at t = " + fmt_time(stop_time_), stop_time_);
+  }
+
+  // Inside a catch block: CVODE rejects error weights 1 / (rtol |x| + atol) that are infinite,
+  // which atol = 0 gives as soon as a state is exactly 0. Say so; otherwise return.
+  void explain_zero_atol() {
+    try {
+      throw;
+    } catch (const SolverError& e) {
+      if (std::string(e.what()).find("CV_ILL_INPUT") == std::string::npos) return;
+      throw SolverError(e.detail(),
+                        "atol = 0 needs every state to stay nonzero (CVODE's error weights are "
+                        "1 / (rtol |x| + atol)); set atol > 0",
+                        e.time());
+    } catch (...) {
+    }
   }
 
   [[noreturn]] void throw_nonfinite() {
@@ -241,13 +346,23 @@ class Run final : public OdeSystem {
       if (opt_.t_end - grid_.back() > 1e-9 * opt_.output_step) grid_.push_back(opt_.t_end);
     }
     every_step_ = grid_.empty() || opt_.log_steps;
-    const std::size_t rows = grid_.size() + (every_step_ ? 1024 : 0);
+    // Capped: a large grid grows by doubling rather than claiming its full size up front.
+    const std::size_t rows =
+        std::min<std::size_t>(grid_.size() + (every_step_ ? 1024 : 0), 1 << 20);
     result_.t.reserve(rows);
     for (std::size_t i = 0; i < logged_.size(); ++i)
       result_.series[i].data.reserve(rows * logged_[i].width);
   }
 
   void record(double t) {
+    if (static_cast<long>(result_.t.size()) >= opt_.max_samples)
+      throw SolverError("logged max_samples = " + fmt_count(static_cast<double>(opt_.max_samples)) +
+                            " rows at t = " + fmt_time(t) +
+                            (every_step_ ? " (every internal step is logged)" : ""),
+                        every_step_ ? "raise max_samples, or log on a grid: set output_step "
+                                      "(and log_steps false)"
+                                    : "raise max_samples, or turn off log_events",
+                        t);
     result_.t.push_back(t);
     for (std::size_t i = 0; i < logged_.size(); ++i) {
       const double* v = signals_.data() + logged_[i].offset;
@@ -381,18 +496,24 @@ class Run final : public OdeSystem {
   void guarded(int b, F&& f) {
     try {
       f();
-    } catch (Error& e) {
-      e.add_context(describe_block(model_.blocks()[b].path, model_.blocks()[b].type));
-      throw;
+    } catch (...) {
+      rethrow_naming(b);
     }
   }
 
-  void eval_zero_crossings(std::vector<double>& g) {
-    for (int b : model_.zc_blocks()) {
-      const FlatBlock& fb = model_.blocks()[b];
-      fb.block->calc_zero_crossings(contexts_[b], g.data() + fb.zc_offset);
+  void eval_zero_crossings(double* g) {
+    int current = -1;
+    try {
+      for (int b : model_.zc_blocks()) {
+        current = b;
+        const FlatBlock& fb = model_.blocks()[b];
+        fb.block->calc_zero_crossings(contexts_[b], g + fb.zc_offset);
+      }
+    } catch (...) {
+      rethrow_naming(current);
     }
   }
+  void eval_zero_crossings(std::vector<double>& g) { eval_zero_crossings(g.data()); }
 
   // A block whose handler ran changes its own zero-crossing functions (modes): those changes
   // are not crossings.
@@ -492,14 +613,14 @@ class Run final : public OdeSystem {
     done[b] = 1;
     const FlatBlock& fb = model_.blocks()[b];
     EventContext ec(&frame_, &fb.slots, &changed_);
-    fb.block->initialize(ec);
+    guarded(b, [&] { fb.block->initialize(ec); });
     if (fb.block->num_discrete_states() > 0 || fb.block->num_states() > 0) eval_outputs(false);
     nonfinite_.clear();
   }
 
   void run_step_hooks() {
     for (int b : model_.hook_blocks())
-      model_.blocks()[b].block->on_step_accepted(contexts_[b], *work_[b]);
+      guarded(b, [&] { model_.blocks()[b].block->on_step_accepted(contexts_[b], *work_[b]); });
   }
 
   void loop();
@@ -533,6 +654,14 @@ class Run final : public OdeSystem {
   int stalled_ = 0;
   long steps_ = 0;  // internal steps at the previous return
   double last_event_time_ = -kInfinity;
+  // Interruption and the wall-clock budget.
+  enum class Stop { None, Interrupt, Timeout };
+  bool watch_ = false;  // an interrupt callback or a timeout is set
+  Stop stop_ = Stop::None;
+  double stop_time_ = 0;
+  Clock::time_point deadline_ = Clock::time_point::max();
+  Clock::time_point last_poll_;
+  unsigned polls_ = 0, poll_stride_ = 1;
 };
 
 void Run::loop() {
@@ -557,7 +686,8 @@ void Run::loop() {
   IntegratorSettings is;
   is.bdf = opt_.method == Method::Bdf;
   is.rtol = opt_.rtol;
-  is.atol = opt_.atol;
+  // atol = 0 is a pure relative tolerance; the dummy state of a model without states is 0.
+  is.atol = model_.num_states() == 0 && opt_.atol == 0 ? 1.0 : opt_.atol;
   double hmax = opt_.max_step > 0 ? opt_.max_step : kInfinity;
   for (const auto& fb : model_.blocks()) hmax = std::min(hmax, fb.block->max_step());
   is.max_step = std::isfinite(hmax) ? hmax : 0.0;
@@ -573,6 +703,7 @@ void Run::loop() {
   // otherwise CVODE's normal mode, which interpolates to each output time itself.
   const bool one_step = every_step_ || !model_.hook_blocks().empty();
   while (t < t_end) {
+    if (watch_ && check_stop(t, Clock::now())) throw_stop();
     if (due(next_event_time(), t)) {  // scheduled "now" by a handler of another event
       changed_ = false;
       handle_events_at(t, false);
@@ -591,7 +722,12 @@ void Run::loop() {
       outcome = integ_->advance(tout, t_stop, one_step);
     } catch (...) {
       salvage_outputs(t);
+      if (stop_ != Stop::None) {  // tripped in the right-hand side: stop where the solution is
+        stop_time_ = std::max(t, integ_->internal_time());
+        throw_stop();
+      }
       if (!nonfinite_.empty()) throw_nonfinite();  // the root cause CVODE could not step past
+      if (opt_.atol == 0) explain_zero_atol();
       throw;
     }
     if (!nonfinite_.empty()) last_nonfinite_ = nonfinite_;
@@ -633,25 +769,34 @@ void Run::loop() {
 }
 
 Result Run::run() {
-  try {
-    loop();
-  } catch (Error& e) {
+  auto fail = [this](SolverError& e) {
     result_.ok = false;
     result_.error = e.what();
     if (integ_) result_.stats = merge_stats(result_.stats, integ_->stats());
-    auto partial = std::make_shared<Result>(std::move(result_));
-    if (auto* se = dynamic_cast<SolverError*>(&e)) {
-      se->set_partial_result(partial);
-      throw;
-    }
+    e.set_partial_result(std::make_shared<Result>(std::move(result_)));
+  };
+  try {
+    loop();
+  } catch (SolverError& e) {  // Interrupted too: rethrown as itself
+    fail(e);
+    throw;
+  } catch (Error& e) {
     SolverError wrapped(e.what(), "", frame_.t);
-    wrapped.set_partial_result(partial);
+    fail(wrapped);
+    throw wrapped;
+  } catch (const std::bad_alloc&) {
+    SolverError wrapped("out of memory at t = " + fmt_time(frame_.t) + " after logging " +
+                            std::to_string(result_.t.size()) + " rows of " +
+                            std::to_string(result_.series.size()) + " signals",
+                        "log fewer signals (\"log\") or fewer rows (output_step, max_samples)",
+                        frame_.t);
+    fail(wrapped);
     throw wrapped;
   } catch (const std::exception& e) {
-    result_.ok = false;
-    result_.error = e.what();
-    SolverError wrapped(std::string("unexpected error: ") + e.what(), "", frame_.t);
-    wrapped.set_partial_result(std::make_shared<Result>(std::move(result_)));
+    SolverError wrapped(
+        std::string("unexpected error at t = ") + fmt_time(frame_.t) + ": " + e.what(), "",
+        frame_.t);
+    fail(wrapped);
     throw wrapped;
   }
   result_.stats = merge_stats(result_.stats, integ_->stats());
@@ -660,10 +805,83 @@ Result Run::run() {
 
 }  // namespace
 
+void check_sim_options(const SimOptions& o) {
+  auto need = [](bool ok, const char* name, const std::string& what, double got,
+                 const std::string& hint = "") {
+    if (ok) return;
+    ParamError e(name, what + ", got " + fmt_num(got), hint);
+    e.add_context("simulation");
+    throw e;
+  };
+  need(std::isfinite(o.t_start), "t_start", "must be finite", o.t_start);
+  need(std::isfinite(o.t_end) && o.t_end > o.t_start, "t_end",
+       "must be finite and > t_start = " + fmt_num(o.t_start), o.t_end);
+  need(o.rtol > 0 && o.rtol < 1, "rtol", "must be in (0, 1)", o.rtol);
+  need(o.atol >= 0 && std::isfinite(o.atol), "atol", "must be finite and >= 0", o.atol);
+  need(o.max_step >= 0 && std::isfinite(o.max_step), "max_step",
+       "must be finite and >= 0 (0: unlimited)", o.max_step);
+  need(o.initial_step >= 0 && std::isfinite(o.initial_step), "initial_step",
+       "must be finite and >= 0 (0: chosen by the solver)", o.initial_step);
+  need(o.max_steps > 0, "max_steps", "must be > 0", static_cast<double>(o.max_steps));
+  need(o.output_step >= 0 && std::isfinite(o.output_step), "output_step",
+       "must be finite and > 0 (0 or absent: no output grid)", o.output_step);
+  for (double t : o.output_times) need(std::isfinite(t), "output_times", "must be finite", t);
+  need(o.max_consecutive_events > 0, "max_consecutive_events", "must be > 0",
+       o.max_consecutive_events);
+  need(o.min_event_gap >= 0 && std::isfinite(o.min_event_gap), "min_event_gap",
+       "must be finite and >= 0", o.min_event_gap);
+  need(o.max_samples > 0, "max_samples", "must be > 0", static_cast<double>(o.max_samples));
+  need(o.timeout >= 0 && std::isfinite(o.timeout), "timeout",
+       "must be finite and >= 0 (seconds of wall time; 0: none)", o.timeout);
+  const double n = output_sample_count(o), cap = static_cast<double>(o.max_samples);
+  if (n <= cap) return;
+  ParamError e =
+      o.output_times.empty()
+          ? ParamError("output_step",
+                       fmt_num(o.output_step) + " over [" + fmt_num(o.t_start) + ", " +
+                           fmt_num(o.t_end) + "] gives " + fmt_count(n) +
+                           " samples, more than max_samples = " + fmt_count(cap),
+                       "raise max_samples or output_step")
+          : ParamError("output_times",
+                       fmt_count(n) + " times, more than max_samples = " + fmt_count(cap),
+                       "raise max_samples or give fewer times");
+  e.add_context("simulation");
+  throw e;
+}
+
+double output_sample_count(const SimOptions& o) {
+  if (!o.output_times.empty()) return static_cast<double>(o.output_times.size());
+  if (!(o.output_step > 0)) return 0.0;
+  // The grid of setup_output_grid(), counted in double: k = 0..n, plus t_end when it is not on it.
+  const double n = std::floor((o.t_end - o.t_start) / o.output_step * (1 + 1e-12));
+  if (!(n < 1e15)) return n + 1;  // also inf and NaN
+  const double last = o.t_start + n * o.output_step;
+  return n + 1 + (o.t_end - last > 1e-9 * o.output_step ? 1 : 0);
+}
+
 Result simulate(const Model& model, const SimOptions& options) {
-  check_options(options);
-  Run run(model, options);
-  return run.run();
+  check_sim_options(options);
+  std::unique_ptr<Run> run;
+  try {
+    run = std::make_unique<Run>(model, options);
+  } catch (const Error&) {
+    throw;                             // e.g. a signal to log that does not exist
+  } catch (const std::exception& e) {  // std::bad_alloc, std::length_error: buffers too large
+    const bool memory =
+        dynamic_cast<const std::bad_alloc*>(&e) || dynamic_cast<const std::length_error*>(&e);
+    SolverError wrapped(
+        std::string(memory ? "out of memory" : "unexpected error") +
+            " while preparing the run's buffers (" + std::to_string(model.num_states()) +
+            " states, " + std::to_string(model.signals().size()) + " signals): " + e.what(),
+        memory ? "log fewer signals (\"log\"), or lower max_samples or the output grid's size" : "",
+        options.t_start);
+    auto partial = std::make_shared<Result>();
+    partial->ok = false;
+    partial->error = wrapped.what();
+    wrapped.set_partial_result(std::move(partial));
+    throw wrapped;
+  }
+  return run->run();
 }
 
 Result simulate(const Diagram& diagram, const SimOptions& options) {

@@ -13,14 +13,14 @@
 The engine is the same C++ library as the `blocksim` command; this package is a thin layer.
 """
 from . import _core
-from ._core import (Block, Context, DiagramError, Error, Model, ParamError, Result,
-                    SolverError, block_params, block_types, describe, json_schema,
+from ._core import (Block, Context, DiagramError, Error, Interrupted, Model, ParamError,
+                    Result, SolverError, block_params, block_types, describe, json_schema,
                     load_plugin)
 from .diagram import Diagram, load
 from . import results as _results  # adds Result.plot / to_pandas / _repr_html_
 
-__all__ = ["Block", "Context", "Diagram", "DiagramError", "Error", "Model", "ParamError",
-           "Result", "SolverError", "block_params", "block_types", "describe", "json_schema",
+__all__ = ["Block", "Context", "Diagram", "DiagramError", "Error", "Interrupted", "Model",
+           "ParamError", "Result", "SolverError", "block_params", "block_types", "describe", "json_schema",
            "load", "load_plugin"]
 __version__ = "0.1.0"
 

@@ -79,9 +79,13 @@ class Diagram:
 
         Options: t_start, t_end, dt (output step), output_times, rtol, atol, solver ("bdf" or
         "adams"), max_step, initial_step, max_steps, log (list of "block.port"), log_steps,
-        log_events, max_consecutive_events. ``params`` overrides diagram parameters ("Kp") or
-        block parameters ("pid.kp") for this run. Raises SolverError (with ``.result``, the
-        partial result) when the run fails. Releases the GIL while it runs.
+        log_events, max_consecutive_events, max_samples (most logged rows, default 1e7),
+        timeout (wall-clock seconds, 0: none). ``params`` overrides diagram parameters ("Kp")
+        or block parameters ("pid.kp") for this run.
+
+        Raises ParamError (a ValueError) for a bad setting, SolverError (with ``.result``, the
+        partial result) when the run fails or its timeout is spent, and Interrupted (a
+        KeyboardInterrupt, with ``.result``) on Ctrl-C. Releases the GIL while it runs.
         """
         opts = dict(self.options)
         if t_end is not None:

@@ -1,12 +1,15 @@
 // Diagrams, loading/saving, compiled models and simulate(). simulate() releases the GIL, so
-// threads run simulations concurrently.
+// threads run simulations concurrently; on the main thread it still notices Ctrl-C (every ~5 ms
+// it takes the GIL and runs Python's signal handlers) and stops with blocksim.Interrupted.
 #include <pybind11/stl.h>
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "bindings.hpp"
 #include "blocksim/diagram_file.hpp"
+#include "blocksim/errors.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/simulator.hpp"
 
@@ -36,9 +39,67 @@ py::tuple file_tuple(DiagramFile f) {
   return py::make_tuple(std::move(f.diagram), from_json(options_json(f.options)), info);
 }
 
-Result run(const Model& model, const SimOptions& opt) {
-  py::gil_scoped_release release;
-  return simulate(model, opt);
+// Simulation settings from keyword arguments: every value that cannot be a setting is a
+// ParamError naming it (a ValueError), like the values the settings parser rejects.
+SimOptions options_from(const py::dict& options) {
+  Json j = Json::object();
+  for (auto item : options) {
+    const std::string key = py::str(item.first).cast<std::string>();
+    try {
+      j[key] = to_json(item.second);
+    } catch (py::error_already_set& e) {
+      ParamError pe(key, "cannot use this value as a setting (" + std::string(e.what()) + ")");
+      pe.add_context("simulation");
+      throw pe;
+    } catch (const std::exception& e) {
+      ParamError pe(key, e.what());
+      pe.add_context("simulation");
+      throw pe;
+    }
+  }
+  SimOptions o = sim_options_from_json(j);
+  check_sim_options(o);
+  return o;
+}
+
+bool on_main_thread() {
+  py::module_ threading = py::module_::import("threading");
+  const py::object main_ident = threading.attr("main_thread")().attr("ident");
+  return main_ident.equal(threading.attr("get_ident")());
+}
+
+// Python's signal handlers run on the main thread only, and only when something calls them
+// while simulate() holds no GIL: the engine polls this about every millisecond, and every 5 ms
+// it takes the GIL and runs them. The exception a handler raised (KeyboardInterrupt) is kept.
+struct SignalWatch {
+  std::chrono::steady_clock::time_point next{};
+  std::optional<py::error_already_set> raised;
+};
+
+Result run(const Model& model, SimOptions opt) {
+  auto watch = std::make_shared<SignalWatch>();
+  if (on_main_thread())
+    opt.interrupt = [w = watch.get()] {
+      if (w->raised) return true;
+      const auto now = std::chrono::steady_clock::now();
+      if (now < w->next) return false;
+      w->next = now + std::chrono::milliseconds(5);
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() == 0) return false;
+      w->raised.emplace();  // takes the handler's exception out of Python's error state
+      return true;
+    };
+  try {
+    py::gil_scoped_release release;
+    return simulate(model, opt);
+  } catch (const Interrupted&) {
+    // A handler that raised something else than KeyboardInterrupt: that exception, as is.
+    if (watch->raised && !watch->raised->matches(PyExc_KeyboardInterrupt)) {
+      watch->raised->restore();
+      throw py::error_already_set();
+    }
+    throw;  // -> blocksim.Interrupted (a KeyboardInterrupt) with .result
+  }
 }
 
 }  // namespace
@@ -114,17 +175,15 @@ void bind_diagram(py::module_& m) {
   m.def(
       "simulate",
       [](const Diagram& d, py::dict options) {
-        const SimOptions opt = sim_options_from_json(to_json(options));
+        SimOptions opt = options_from(options);
         const Model model(d);
-        return run(model, opt);
+        return run(model, std::move(opt));
       },
       py::arg("diagram"), py::arg("options"),
       "run a diagram; options as in the \"simulation\" JSON");
   m.def(
       "simulate_model",
-      [](const Model& model, py::dict options) {
-        return run(model, sim_options_from_json(to_json(options)));
-      },
+      [](const Model& model, py::dict options) { return run(model, options_from(options)); },
       py::arg("model"), py::arg("options"));
   m.def(
       "load_file",
@@ -146,7 +205,7 @@ void bind_diagram(py::module_& m) {
       [](const Model& model, py::dict options, int repetitions) {
         // Median wall time of `repetitions` runs timed inside C++ (the reference for the
         // Python-overhead benchmark).
-        const SimOptions opt = sim_options_from_json(to_json(options));
+        const SimOptions opt = options_from(options);
         py::gil_scoped_release release;
         std::vector<double> times;
         for (int i = 0; i < repetitions; ++i) {

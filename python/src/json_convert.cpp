@@ -1,5 +1,7 @@
 #include <pybind11/numpy.h>
 
+#include <cmath>
+
 #include "bindings.hpp"
 
 namespace blocksim::python {
@@ -7,7 +9,19 @@ namespace blocksim::python {
 Json to_json(py::handle v) {
   if (v.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>();
-  if (py::isinstance<py::int_>(v)) return v.cast<long long>();
+  if (py::isinstance<py::int_>(v)) {
+    int overflow = 0;
+    const long long i = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+    if (overflow == 0 && !(i == -1 && PyErr_Occurred())) return i;
+    PyErr_Clear();
+    // Beyond 64 bits: as a double (+-inf past 1e308), so range checks report the value.
+    const double d = PyLong_AsDouble(v.ptr());
+    if (d == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      return overflow < 0 ? -INFINITY : INFINITY;
+    }
+    return d;
+  }
   if (py::isinstance<py::float_>(v)) return v.cast<double>();
   if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   if (py::isinstance<py::dict>(v)) {

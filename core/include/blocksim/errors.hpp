@@ -59,6 +59,13 @@ class SolverError : public Error {
   std::shared_ptr<const Result> partial_;
 };
 
+// The run was stopped from outside: SimOptions::interrupt returned true (Ctrl-C in the CLI and in
+// Python). Like every SolverError it holds the results logged up to the stop.
+class Interrupted : public SolverError {
+ public:
+  Interrupted(std::string what, double time);
+};
+
 // `block "pid" (type Pid)`: the way every message names a block.
 std::string describe_block(const std::string& name, const std::string& type);
 

@@ -3,7 +3,8 @@
 // Time events (steps, pulses, sample hits) become solver stop times, so they are hit exactly;
 // zero crossings go to CVODE's root finder, then their handlers run and the solver is
 // re-initialised. Output is logged at requested times from CVODE's dense output (and optionally
-// at every internal step). A failing run throws SolverError carrying the partial result.
+// at every internal step). A failing run throws SolverError carrying the partial result; a run
+// stopped from outside (SimOptions::interrupt) throws Interrupted, a SolverError too.
 #pragma once
 
 #include <functional>
@@ -38,12 +39,30 @@ struct SimOptions {
   // max(1,|t|)) after the previous, stop the run.
   int max_consecutive_events = 1000;
   double min_event_gap = 1e-10;
+  // Most rows a run logs: the output grid is checked against it before the run, every-step and
+  // event logging stop the run (SolverError, partial result kept) when they reach it.
+  long max_samples = 10000000;
+  // Wall-clock budget in seconds (0: none). When spent, the run stops with a SolverError.
+  double timeout = 0.0;
+  // Polled on the thread that runs simulate() about every millisecond of wall time, also from
+  // inside long solver calls (from the right-hand side); returning true stops the run, which
+  // then throws Interrupted with the partial result. Keep it cheap (e.g. read an atomic flag).
+  std::function<bool()> interrupt;
   // Called after every solver return with the current time (e.g. for a progress bar).
   std::function<void(double)> progress;
 };
 
+// Checks every setting (ranges, finiteness, the number of output samples against
+// max_samples). Throws ParamError whose param() is the setting's name as in the "simulation"
+// JSON object ("rtol", "output_step", ...). simulate() calls it; so may front ends, earlier.
+void check_sim_options(const SimOptions& options);
+
+// Rows the output grid will have (output_times in [t_start, t_end], or every output_step), as a
+// double so that absurd settings do not overflow; 0 when neither is given (every-step logging).
+double output_sample_count(const SimOptions& options);
+
 // Runs `model`. Throws ParamError for bad options, SolverError (with the partial result) when
-// the run fails.
+// the run fails, Interrupted (a SolverError) when options.interrupt stopped it.
 Result simulate(const Model& model, const SimOptions& options);
 Result simulate(const Diagram& diagram, const SimOptions& options);
 
