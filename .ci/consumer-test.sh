@@ -12,7 +12,7 @@ rm -rf $ex/build
 cmake -S $ex -B $ex/build -DCMAKE_PREFIX_PATH="$prefix" > /dev/null
 cmake --build $ex/build -j"$(nproc)"
 $ex/build/custom_block_demo
-"$prefix/bin/blocksim" run $ex/diagram.json --out $ex/build/results.csv -q
+"$prefix/bin/blocksim" run --allow-plugins $ex/diagram.json --out $ex/build/results.csv -q
 "$prefix/bin/blocksim" --plugin $ex/build/librate_limited_lag.so describe RateLimitedLag > /dev/null
 .venv/bin/python $ex/check.py $ex/build/results.csv
 echo "consumer test: ok"

@@ -1,6 +1,6 @@
 // The blocksim command-line tool.
 //   blocksim run FILE [--set NAME=VALUE]... [--t-end T] [--out results.csv|.json] [--log SIG]...
-//                     [--timeout S]
+//                     [--timeout S] [--allow-plugins]
 //   blocksim validate FILE...
 //   blocksim describe [TYPE] [--markdown] [--json-schema]
 //   blocksim graph FILE
@@ -76,8 +76,11 @@ void write_partial(const SolverError& e, const std::string& out, const char* bef
 
 int run(const std::string& file, const std::vector<std::string>& sets, double t_end,
         const double* timeout, const std::string& out, const std::vector<std::string>& log,
-        bool quiet) {
-  DiagramFile df = load_diagram_file(file, parse_overrides(sets));
+        bool quiet, bool allow_plugins) {
+  LoadOptions load;
+  load.overrides = parse_overrides(sets);
+  if (allow_plugins) load.plugins = PluginPolicy::Allow;
+  DiagramFile df = load_diagram_file(file, load);
   if (t_end > 0) df.options.t_end = t_end;
   if (timeout) df.options.timeout = *timeout;
   if (!log.empty()) df.options.log = log;
@@ -279,6 +282,9 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", out, "write results: .csv or .json");
   run_cmd->add_option("--log", log, "signals to log (\"block.port\" or \"block\")");
   run_cmd->add_flag("-q,--quiet", quiet, "no progress or summary");
+  bool allow_plugins = false;
+  run_cmd->add_flag("--allow-plugins", allow_plugins,
+                    "load the plugin libraries the diagram lists (they run code: trust them)");
 
   auto* validate_cmd = app.add_subcommand("validate", "check diagram files without running them");
   validate_cmd->add_option("files", files, "diagrams (.json)")->required();
@@ -330,13 +336,21 @@ int main(int argc, char** argv) {
     for (const auto& p : plugins) load_plugin(p);
     if (*run_cmd)
       return run(file, sets, t_end, run_cmd->count("--timeout") ? &timeout : nullptr, out, log,
-                 quiet);
+                 quiet, allow_plugins);
     if (*validate_cmd) {
       int status = kOk;
       for (const auto& f : files) {
         try {
-          load_diagram_file(f);
-          std::printf("%s: ok\n", f.c_str());
+          LoadOptions load;
+          load.plugins = PluginPolicy::Never;  // validating never runs plugin code
+          const DiagramFile df = load_diagram_file(f, load);
+          if (df.unchecked.empty()) {
+            std::printf("%s: ok\n", f.c_str());
+          } else {
+            std::printf("%s: ok as far as checked; %zu blocks not checked:\n", f.c_str(),
+                        df.unchecked.size());
+            for (const auto& u : df.unchecked) std::printf("  %s\n", u.c_str());
+          }
         } catch (const Error& e) {
           std::fprintf(stderr, "%s\n", e.what());
           status = kInvalidInput;
