@@ -255,6 +255,7 @@ class Loader {
       }
     }
     if (doc.contains("simulation")) read_simulation(doc["simulation"], params, out.options);
+    if (depth == 0) check_simulation(doc, out.options);
     if (doc.contains("log")) {
       const Json& log = doc["log"];
       if (!log.is_array()) {
@@ -554,6 +555,18 @@ class Loader {
     }
   }
 
+  // The settings together (t_end > t_start, the number of output samples...): validate
+  // rejects what simulate() would.
+  void check_simulation(const Json& doc, const SimOptions& o) {
+    try {
+      check_sim_options(o);
+    } catch (const ParamError& e) {
+      const bool given = doc.contains("simulation") && doc["simulation"].is_object() &&
+                         doc["simulation"].contains(e.param());
+      problem(given ? "/simulation/" + e.param() : "/simulation", e.detail(), e.hint());
+    }
+  }
+
   void read_simulation(const Json& s, ParameterTable& params, SimOptions& o) {
     if (!s.is_object()) {
       problem("/simulation", "must be an object", "");
@@ -626,6 +639,21 @@ void apply_block_overrides(DiagramFile& f, const std::vector<Override>& block_ov
   }
 }
 
+// Logged names must exist: validate rejects what run would.
+void check_log(const Model& model, const Json& doc, const std::vector<std::string>& log,
+               const std::string& origin, std::vector<std::string>& problems) {
+  const bool top = doc.is_object() && doc.contains("log") && doc["log"].is_array();
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    if (model.find_signal(log[i]) || model.find_block(log[i]) >= 0) continue;
+    std::vector<std::string> names;
+    for (const auto& sig : model.signals()) names.push_back(sig.name);
+    const bool here = top && i < doc["log"].size() && doc["log"][i] == log[i];
+    problems.push_back(origin + ":" + (here ? "/log/" + std::to_string(i) : "/simulation/log") +
+                       ": cannot log " + quoted(log[i]) +
+                       ": no such signal. Hint: " + suggestion_hint(log[i], names));
+  }
+}
+
 DiagramFile finish(const Json& doc, const std::string& origin, const std::string& base_dir,
                    Session& session, const std::string& path) {
   Json param_overrides = Json::object();
@@ -648,6 +676,7 @@ DiagramFile finish(const Json& doc, const std::string& origin, const std::string
   if (problems.empty() && out.unchecked.empty()) {
     try {
       const Model check(out.diagram);  // unconnected inputs, algebraic loops
+      check_log(check, doc, out.options.log, origin, problems);
     } catch (const Error& e) {
       problems.push_back(origin + ": " + e.what());
     }

@@ -142,20 +142,22 @@ class Diagram:
 
 
 def load(source: str | os.PathLike | Mapping, overrides: Mapping[str, Any] | None = None,
-         base_dir: str = ".", **parameters) -> Diagram:
+         base_dir: str = ".", *, allow_plugins: bool = False, **parameters) -> Diagram:
     """Load a diagram from a JSON file or a dict.
 
     Keyword arguments override diagram parameters (``load(path, Kp=20)``); ``overrides`` also
-    takes block parameters (``{"pid.kp": 20}``).
+    takes block parameters (``{"pid.kp": 20}``). The plugin libraries a diagram lists are code:
+    they are loaded only with ``allow_plugins=True`` (or when already loaded with
+    ``blocksim.load_plugin``); otherwise loading fails naming the library.
     """
     ov = dict(overrides or {})
     ov.update(parameters)
     if isinstance(source, Mapping):
-        core, options, info = _core.load_json(dict(source), "<dict>", base_dir, ov)
+        core, options, info = _core.load_json(dict(source), "<dict>", base_dir, ov, allow_plugins)
         kind, payload = "dict", dict(source)
     else:
         path = os.fspath(source)
-        core, options, info = _core.load_file(path, ov)
+        core, options, info = _core.load_file(path, ov, allow_plugins)
         kind, payload, base_dir = "file", path, os.path.dirname(path) or "."
     d = Diagram(info["description"])
     d._d = core

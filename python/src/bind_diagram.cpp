@@ -29,6 +29,15 @@ std::vector<Override> overrides_from(const py::dict& d) {
   return out;
 }
 
+// A diagram's plugins are code: loaded only with allow_plugins=True (or when the user loaded
+// them with load_plugin() already).
+LoadOptions load_options(const py::dict& overrides, bool allow_plugins) {
+  LoadOptions o;
+  o.overrides = overrides_from(overrides);
+  if (allow_plugins) o.plugins = PluginPolicy::Allow;
+  return o;
+}
+
 py::tuple file_tuple(DiagramFile f) {
   py::dict info;
   info["description"] = f.description;
@@ -187,18 +196,20 @@ void bind_diagram(py::module_& m) {
       py::arg("model"), py::arg("options"));
   m.def(
       "load_file",
-      [](const std::string& path, py::dict overrides) {
-        return file_tuple(load_diagram_file(path, overrides_from(overrides)));
+      [](const std::string& path, py::dict overrides, bool allow_plugins) {
+        return file_tuple(load_diagram_file(path, load_options(overrides, allow_plugins)));
       },
-      py::arg("path"), py::arg("overrides") = py::dict(), "-> (Diagram, options, info)");
+      py::arg("path"), py::arg("overrides") = py::dict(), py::arg("allow_plugins") = false,
+      "-> (Diagram, options, info)");
   m.def(
       "load_json",
-      [](py::dict doc, const std::string& origin, const std::string& base_dir, py::dict overrides) {
-        return file_tuple(
-            load_diagram_json(to_json(doc), origin, base_dir, overrides_from(overrides)));
+      [](py::dict doc, const std::string& origin, const std::string& base_dir, py::dict overrides,
+         bool allow_plugins) {
+        return file_tuple(load_diagram_json(to_json(doc), origin, base_dir,
+                                            load_options(overrides, allow_plugins)));
       },
       py::arg("doc"), py::arg("origin") = "<dict>", py::arg("base_dir") = ".",
-      py::arg("overrides") = py::dict());
+      py::arg("overrides") = py::dict(), py::arg("allow_plugins") = false);
   m.def("default_options", [] { return from_json(options_json(SimOptions{})); });
   m.def(
       "time_cpp_run",

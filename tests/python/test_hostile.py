@@ -196,3 +196,47 @@ def test_run_needs_consent_to_load_a_diagrams_plugins(cli, plugin_diagram, tmp_p
     assert r.returncode == 0, r.stderr
     r = run(cli, "--plugin", PLUGIN, "validate", plugin_diagram)
     assert r.returncode == 0 and r.stdout.strip().endswith(": ok"), r.stdout
+
+
+# --- Python: the same rules as the files -------------------------------------------------
+
+def test_python_values_that_contain_themselves_or_nest_too_deep_are_param_errors():
+    import blocksim
+    cyclic = []
+    cyclic.append(cyclic)
+    deep = 0
+    for _ in range(10000):
+        deep = [deep]
+    for value in (cyclic, deep, {"a": cyclic}):
+        with pytest.raises(blocksim.ParamError, match="nested deeper than 256 levels"):
+            blocksim.Diagram().add("Gain", "g", k=value)
+    with pytest.raises(blocksim.ParamError, match="nested deeper than 256"):
+        blocksim.load({"version": 1, "blocks": deep})
+
+
+def test_integers_beyond_2_53_are_rejected_in_python_as_in_files(tmp_path):
+    import blocksim
+    for value in (2**53 + 1, -(2**53) - 1, 2**200):
+        with pytest.raises(blocksim.ParamError, match="beyond 2\\^53"):
+            blocksim.Diagram().add("Constant", "c", value=value)
+    blocksim.Diagram().add("Constant", "c", value=2**53)  # exact: accepted
+    f = write(tmp_path / "big.json", {"version": 1, "blocks": [
+        {"name": "c", "type": "Constant", "params": {"value": 2**53 + 1}}]})
+    with pytest.raises(blocksim.DiagramError, match="big.json:1:.*beyond 2\\^53"):
+        blocksim.load(f)
+
+
+def test_python_load_needs_consent_for_plugins(plugin_diagram):
+    import blocksim
+    with pytest.raises(blocksim.DiagramError, match="allow_plugins=True") as err:
+        blocksim.load(plugin_diagram)
+    assert str(PLUGIN) in str(err.value) and "/plugins/0" in str(err.value)
+    d = blocksim.load(plugin_diagram, allow_plugins=True)
+    assert d.simulate()["x.y"][-1] == 6.0
+
+
+def test_python_load_of_subsystem_feedback_equals_the_cli(cli, tmp_path):
+    import blocksim
+    r = blocksim.load(DIAGRAMS / "subsystem_feedback.json").simulate()
+    run(cli, "run", DIAGRAMS / "subsystem_feedback.json", "--out", tmp_path / "c.csv", "-q")
+    assert list(r["plant.y"]) == columns(tmp_path / "c.csv")["plant.y"]
