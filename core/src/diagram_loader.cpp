@@ -20,6 +20,20 @@
 namespace blocksim {
 namespace {
 
+// A key as a JSON pointer token (RFC 6901: "~" -> "~0", "/" -> "~1"), cut like quoted names.
+std::string token(const std::string& key) {
+  std::string out;
+  for (char c : key.size() <= 200 ? key : key.substr(0, 197)) {
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
+  }
+  return key.size() <= 200 ? out : out + "...";
+}
+
 // Names quoted in messages are cut to this length: a hostile file cannot flood the terminal.
 std::string quoted(const std::string& s) {
   return "\"" + (s.size() <= 200 ? s : s.substr(0, 197) + "...") + "\"";
@@ -154,7 +168,7 @@ class Loader {
         "log",     "simulation",  "plugins",    "metadata", "$schema"};
     for (auto it = doc.begin(); it != doc.end(); ++it)
       if (std::find(keys.begin(), keys.end(), it.key()) == keys.end())
-        problem("/" + it.key(), "unknown key \"" + it.key().substr(0, 60) + "\"",
+        problem("/" + token(it.key()), "unknown key \"" + it.key().substr(0, 60) + "\"",
                 suggestion_hint(it.key(), keys));
     if (!doc.contains("version")) {
       problem("", "missing \"version\"", "add \"version\": 1 (the diagram format version)");
@@ -179,7 +193,7 @@ class Loader {
       } else {
         for (auto it = table.begin(); it != table.end(); ++it) {
           if (!is_valid_block_name(it.key())) {
-            problem("/parameters/" + it.key(), "invalid parameter name " + quoted(it.key()),
+            problem("/parameters/" + token(it.key()), "invalid parameter name " + quoted(it.key()),
                     "use letters, digits and '_'");
             rejected.insert(it.key());
             continue;
@@ -188,7 +202,7 @@ class Loader {
             check_parameter_name(it.key());
             params.define(it.key(), it.value());
           } catch (const Error& e) {
-            problem("/parameters/" + it.key(), e.detail(), e.hint());
+            problem("/parameters/" + token(it.key()), e.detail(), e.hint());
             rejected.insert(it.key());
           }
         }
@@ -212,7 +226,7 @@ class Loader {
         try {
           out.parameters[it.key()] = params.value(it.key());
         } catch (const Error& e) {
-          problem("/parameters/" + it.key(), e.detail(), e.hint());
+          problem("/parameters/" + token(it.key()), e.detail(), e.hint());
         }
       }
 
@@ -302,7 +316,7 @@ class Loader {
       try {
         out[it.key()] = params.resolve(it.value());
       } catch (const Error& e) {
-        problem(ptr + "/" + it.key(), e.detail(), e.hint());
+        problem(ptr + "/" + token(it.key()), e.detail(), e.hint());
         ok = false;
       }
     }
@@ -320,7 +334,7 @@ class Loader {
                                                   "file", "diagram", "metadata"};
     for (auto it = b.begin(); it != b.end(); ++it)
       if (std::find(keys.begin(), keys.end(), it.key()) == keys.end())
-        problem(ptr + "/" + it.key(), "unknown key \"" + it.key().substr(0, 60) + "\"",
+        problem(ptr + "/" + token(it.key()), "unknown key \"" + it.key().substr(0, 60) + "\"",
                 suggestion_hint(it.key(), keys));
     if (!b.contains("name") || !b["name"].is_string()) {
       problem(ptr, "missing \"name\" (a string)", "");
@@ -385,7 +399,7 @@ class Loader {
       out.diagram.add(type, name, evaluated, registry_);
     } catch (const ParamError& e) {
       const bool known = !e.param().empty() && given.contains(base_param(e.param()));
-      problem(known ? ptr + "/params/" + base_param(e.param()) : ptr, e.what(), "");
+      problem(known ? ptr + "/params/" + token(base_param(e.param())) : ptr, e.what(), "");
       failed.insert(name);
     } catch (const Error& e) {
       problem(ptr, e.what(), "");
@@ -458,7 +472,7 @@ class Loader {
                                   ? params.resolve(it.value())
                                   : it.value();
       } catch (const Error& e) {
-        problem(ptr + "/params/" + it.key(), who + ": " + e.detail(), e.hint());
+        problem(ptr + "/params/" + token(it.key()), who + ": " + e.detail(), e.hint());
         return;
       }
     }
@@ -576,7 +590,8 @@ class Loader {
     Json resolved = Json::object();  // known keys, expressions evaluated
     for (auto it = s.begin(); it != s.end(); ++it) {
       if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
-        problem("/simulation/" + it.key(), "unknown setting \"" + it.key().substr(0, 60) + "\"",
+        problem("/simulation/" + token(it.key()),
+                "unknown setting \"" + it.key().substr(0, 60) + "\"",
                 suggestion_hint(it.key(), keys));
         continue;
       }
@@ -584,14 +599,14 @@ class Loader {
         const bool literal = it.key() == "solver" || it.value().is_boolean();
         resolved[it.key()] = literal ? it.value() : params.resolve(it.value());
       } catch (const Error& e) {
-        problem("/simulation/" + it.key(), e.detail(), e.hint());
+        problem("/simulation/" + token(it.key()), e.detail(), e.hint());
       }
     }
     for (auto it = resolved.begin(); it != resolved.end(); ++it) {
       try {
         o = sim_options_from_json(Json{{it.key(), it.value()}}, o);
       } catch (const ParamError& e) {
-        problem("/simulation/" + it.key(), e.detail(), e.hint());
+        problem("/simulation/" + token(it.key()), e.detail(), e.hint());
       }
     }
   }

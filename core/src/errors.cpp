@@ -33,6 +33,9 @@ std::string printable(const std::string& s) {
   return out;
 }
 
+// A name quoted in a message, cut so a hostile file cannot make a huge message.
+std::string cut(const std::string& x) { return x.size() <= 200 ? x : x.substr(0, 197) + "..."; }
+
 }  // namespace
 
 Error::Error(std::string what, std::string hint) : what_(std::move(what)), hint_(std::move(hint)) {
@@ -52,7 +55,7 @@ void Error::compose() {
 }
 
 ParamError::ParamError(std::string param, std::string what, std::string hint)
-    : Error(param.empty() ? what : "parameter \"" + param + "\": " + what, std::move(hint)),
+    : Error(param.empty() ? what : "parameter \"" + cut(param) + "\": " + what, std::move(hint)),
       param_(std::move(param)) {}
 
 SolverError::SolverError(std::string what, std::string hint, double time)
@@ -61,8 +64,9 @@ SolverError::SolverError(std::string what, std::string hint, double time)
 Interrupted::Interrupted(std::string what, double time) : SolverError(std::move(what), "", time) {}
 
 std::string describe_block(const std::string& name, const std::string& type) {
-  std::string s = "block \"" + name + "\"";
-  if (!type.empty()) s += " (type " + type + ")";
+  // Names come from files: a 10 MB name must not become a 10 MB message.
+  std::string s = "block \"" + cut(name) + "\"";
+  if (!type.empty()) s += " (type " + cut(type) + ")";
   return s;
 }
 

@@ -17,6 +17,7 @@ namespace blocksim {
 namespace {
 
 std::string fmt_time(double t) {
+  if (std::isnan(t)) return "an undefined time";  // never print "t = nan" to a user
   std::ostringstream os;
   os.precision(10);
   os << t;
@@ -436,10 +437,15 @@ class Run final : public OdeSystem {
   bool handle_time_events(double t) {
     bool any = false;
     for (int round = 0;; ++round) {
-      if (round > opt_.max_consecutive_events)
+      if (round > opt_.max_consecutive_events) {
+        const FlatBlock& fb = model_.blocks()[last_timed_];
         throw SolverError("more than " + std::to_string(opt_.max_consecutive_events) +
-                              " rounds of time events at t = " + fmt_time(t),
-                          "a block keeps scheduling events at the current time", t);
+                              " rounds of time events at t = " + fmt_time(t) + ", the last by " +
+                              describe_block(fb.path, fb.type),
+                          "that block keeps scheduling events at the current time (a period "
+                          "too small to advance t?)",
+                          t);
+      }
       bool ran = false;
       for (int b : event_blocks_) {
         const Block& blk = *model_.blocks()[b].block;
@@ -449,6 +455,7 @@ class Run final : public OdeSystem {
         mark_handled(b, handled_);
         ++result_.stats.time_events;
         add_event(t, b, "time event");
+        last_timed_ = b;
         ran = true;
       }
       if (ran) eval_outputs(true);
@@ -459,6 +466,7 @@ class Run final : public OdeSystem {
         guarded(c.block, [&] { model_.blocks()[c.block].block->on_sample_hit(c.sample, ec); });
         mark_handled(c.block, handled_);
         ++c.k;
+        last_timed_ = c.block;
         ++result_.stats.sample_hits;
         sampled = true;
         changed_ = true;
@@ -618,6 +626,25 @@ class Run final : public OdeSystem {
     nonfinite_.clear();
   }
 
+  // A step limit that cannot cover [t_start, t_end] within max_steps fails now, not after
+  // max_steps steps (a vanishing delay would otherwise spin for minutes).
+  void check_step_budget(double hmax, int limiter) const {
+    if (!(hmax > 0) || !std::isfinite(hmax)) return;
+    const double needed = (opt_.t_end - opt_.t_start) / hmax;
+    if (needed <= static_cast<double>(opt_.max_steps)) return;
+    const std::string who =
+        limiter < 0 ? std::string("the max_step setting")
+                    : describe_block(model_.blocks()[limiter].path, model_.blocks()[limiter].type);
+    throw SolverError(who + " limits the step to " + fmt_num(hmax) + " s: [" +
+                          fmt_num(opt_.t_start) + ", " + fmt_num(opt_.t_end) + "] needs at least " +
+                          fmt_num(needed) +
+                          " steps, more than max_steps = " + fmt_num(opt_.max_steps),
+                      limiter < 0 ? "raise max_step or max_steps"
+                                  : "a delay this short is nearly no delay: remove or lengthen "
+                                    "it, or raise max_steps",
+                      opt_.t_start);
+  }
+
   void run_step_hooks() {
     for (int b : model_.hook_blocks())
       guarded(b, [&] { model_.blocks()[b].block->on_step_accepted(contexts_[b], *work_[b]); });
@@ -654,6 +681,7 @@ class Run final : public OdeSystem {
   int stalled_ = 0;
   long steps_ = 0;  // internal steps at the previous return
   double last_event_time_ = -kInfinity;
+  int last_timed_ = 0;  // the block of the last time event or sample hit
   // Interruption and the wall-clock budget.
   enum class Stop { None, Interrupt, Timeout };
   bool watch_ = false;  // an interrupt callback or a timeout is set
@@ -689,7 +717,15 @@ void Run::loop() {
   // atol = 0 is a pure relative tolerance; the dummy state of a model without states is 0.
   is.atol = model_.num_states() == 0 && opt_.atol == 0 ? 1.0 : opt_.atol;
   double hmax = opt_.max_step > 0 ? opt_.max_step : kInfinity;
-  for (const auto& fb : model_.blocks()) hmax = std::min(hmax, fb.block->max_step());
+  int limiter = -1;  // the block that limits the step most, or -1 (the max_step setting)
+  for (std::size_t b = 0; b < model_.blocks().size(); ++b) {
+    const double h = model_.blocks()[b].block->max_step();
+    if (h < hmax) {
+      hmax = h;
+      limiter = static_cast<int>(b);
+    }
+  }
+  check_step_budget(hmax, limiter);
   is.max_step = std::isfinite(hmax) ? hmax : 0.0;
   is.initial_step = opt_.initial_step;
   for (const auto& fb : model_.blocks())

@@ -138,5 +138,32 @@ TEST(SolverErrors, MaxStepsStopsTheRun) {
   opt.t_end = 1.0;
   opt.max_step = 1e-3;
   opt.max_steps = 10;
-  EXPECT_THROW_MSG(simulate(d, opt), SolverError, "reached max_steps = 10", "raise max_steps");
+  // max_step 1e-3 over [0, 1] cannot fit in 10 steps: known before the first step.
+  EXPECT_THROW_MSG(simulate(d, opt), SolverError,
+                   "the max_step setting limits the step to 0.001 s: [0, 1] needs at least "
+                   "1000 steps, more than max_steps = 10",
+                   "raise max_step or max_steps");
+  // A fast input needs many steps, found while running.
+  Diagram fast;
+  fast.add("Sine", "s", {{"frequency", 1000.0}});
+  fast.add("Integrator", "i");
+  fast.connect("s.y", "i.u");
+  SimOptions o2;
+  o2.t_end = 1.0;
+  o2.max_steps = 10;
+  EXPECT_THROW_MSG(simulate(fast, o2), SolverError, "reached max_steps = 10", "raise max_steps");
+}
+
+TEST(SolverErrors, VanishingDelayFailsAtOnceNamingTheBlock) {
+  Diagram d;
+  d.add("Sine", "s");
+  d.add("TransportDelay", "delay", {{"delay", 1e-9}});
+  d.add("Integrator", "i");
+  d.connect("s.y", "delay.u");
+  d.connect("delay.y", "i.u");
+  SimOptions opt;
+  opt.t_end = 1.0;
+  EXPECT_THROW_MSG(simulate(d, opt), SolverError,
+                   "block \"delay\" (type TransportDelay) limits the step to 1e-9 s",
+                   "needs at least 1e9 steps", "a delay this short");
 }

@@ -240,3 +240,57 @@ def test_python_load_of_subsystem_feedback_equals_the_cli(cli, tmp_path):
     r = blocksim.load(DIAGRAMS / "subsystem_feedback.json").simulate()
     run(cli, "run", DIAGRAMS / "subsystem_feedback.json", "--out", tmp_path / "c.csv", "-q")
     assert list(r["plant.y"]) == columns(tmp_path / "c.csv")["plant.y"]
+
+
+# --- numerically degenerate models: a located failure in bounded time --------------------
+
+STORM_ZOH = {"version": 1, "blocks": [
+    {"name": "s", "type": "Sine"},
+    {"name": "zoh", "type": "ZeroOrderHold", "params": {"sample_time": 1e-20}}],
+    "connections": [["s.y", "zoh.u"]]}
+STORM_PULSE = {"version": 1, "blocks": [{"name": "p", "type": "Pulse", "params": {"period": 1e-300}}]}
+DENORMAL = {"version": 1, "blocks": [
+    {"name": "r", "type": "Step"}, {"name": "g", "type": "Gain", "params": {"k": 1e-310}},
+    {"name": "x", "type": "Integrator"}], "connections": [["r.y", "g.u"], ["g.y", "x.u"]],
+    "simulation": {"t_end": 2, "output_step": 0.01}}
+
+
+@pytest.mark.parametrize("case,args,code,fragments", [
+    ("zoh_storm", [], 1, ['rounds of time events at t = 0, the last by block "zoh"']),
+    ("pulse_storm", [], 1, ['the last by block "p" (type Pulse)']),
+    ("denormal_gain", [], 0, []),
+    ("vanishing_boundary_layer", ["--set", "boundary=1e-300"], 1,
+     ["chattering", "smc: zero crossing"]),
+    ("vanishing_delay", ["--set", "delay.delay=1e-9"], 1,
+     ['block "delay" (type TransportDelay) limits the step to 1e-9 s', "a delay this short"]),
+])
+def test_degenerate_models_end_in_bounded_time(cli, tmp_path, case, args, code, fragments):
+    docs = {"zoh_storm": STORM_ZOH, "pulse_storm": STORM_PULSE, "denormal_gain": DENORMAL}
+    if case in docs:
+        path = write(tmp_path / f"{case}.json", docs[case])
+    elif case == "vanishing_delay":
+        path = DIAGRAMS / "paper" / "e4_smc.json"
+    else:
+        path = DIAGRAMS / "paper" / "e1_smc.json"
+    start = time.monotonic()
+    r = run(cli, "run", path, "-q", *args, timeout=60)
+    elapsed = time.monotonic() - start
+    assert r.returncode == code, r.stderr
+    for f in fragments:
+        assert f in r.stderr, (f, r.stderr)
+    assert "nan" not in r.stderr.lower()
+    assert elapsed < 10, elapsed  # all well under a second on the CI machine
+
+
+def test_long_names_are_shortened_and_pointers_escaped(cli, tmp_path):
+    n = "q" * 100000
+    doc = {"version": 1, "parameters": {n: 1},
+           "blocks": [{"name": n, "type": "T" * 100000}, {"name": n},
+                      {"name": "g", "type": "Gain", "params": {n: 1, "a/b~c": 2}}],
+           "connections": [[n + ".y", "g.u"], ["g.y", n]], "log": [n]}
+    r = run(cli, "validate", write(tmp_path / "long.json", doc))
+    assert r.returncode == 2
+    lines = r.stderr.splitlines()
+    assert lines[0].startswith(f"{len(lines) - 1} problems in ")  # the count is the true one
+    assert max(len(line) for line in r.stderr.splitlines()) < 1000
+    assert "long.json:/blocks/2/params/a~1b~0c" in r.stderr  # RFC 6901 escapes
