@@ -608,8 +608,14 @@ class Run final : public OdeSystem {
     stalled_ = tiny ? stalled_ + static_cast<int>(new_steps) : 0;
     if (stalled_ < 500) return;
     const std::string cause = last_nonfinite_.empty() ? "" : last_nonfinite_ + "; ";
+    std::string last;  // the latest event nearby is the usual suspect (a switching block)
+    if (!result_.events.empty() &&
+        std::fabs(result_.events.back().t - t_new) <= 1e-6 * std::max(1.0, std::fabs(t_new)))
+      last = " (last event: " + result_.events.back().block + ": " + result_.events.back().what +
+             " at t = " + fmt_time(result_.events.back().t) + ")";
     throw SolverError(cause + "the solver is stuck at t = " + fmt_time(t_new) + ": " +
-                          std::to_string(stalled_) + " steps in a row advanced less than 1e-12 s",
+                          std::to_string(stalled_) +
+                          " steps in a row advanced less than 1e-12 s" + last,
                       last_nonfinite_.empty()
                           ? "look for a singularity or a discontinuity without a zero crossing"
                           : "the model cannot be evaluated past this time; check that block",

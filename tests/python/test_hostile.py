@@ -261,6 +261,8 @@ DENORMAL = {"version": 1, "blocks": [
     ("denormal_gain", [], 0, []),
     ("vanishing_boundary_layer", ["--set", "boundary=1e-300"], 1,
      ["chattering", "smc: zero crossing"]),
+    ("tiny_boundary_layer", ["--set", "boundary=1e-12"], 1,
+     ["the solver is stuck", "(last event: smc: zero crossing"]),
     ("vanishing_delay", ["--set", "delay.delay=1e-9"], 1,
      ['block "delay" (type TransportDelay) limits the step to 1e-9 s', "a delay this short"]),
 ])
