@@ -20,7 +20,8 @@ UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
 
 echo "== Python package (pip install ., scikit-build-core) and tests"
 .venv/bin/python -m pip install -q .
-MPLBACKEND=Agg .venv/bin/python -m pytest -q tests/python
+# --timeout: a hang inside one test (even in-process, in C++) fails that test, not the whole run.
+MPLBACKEND=Agg .venv/bin/python -m pytest -q --timeout=600 tests/python
 
 echo "== installed package: out-of-tree custom block (program + plugin)"
 bash .ci/consumer-test.sh

@@ -5,7 +5,8 @@ target_link_libraries(blocksim_tests PRIVATE blocksim GTest::gtest_main blocksim
 target_compile_definitions(blocksim_tests PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(blocksim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
 include(GoogleTest)
-gtest_discover_tests(blocksim_tests DISCOVERY_TIMEOUT 60)
+# Every test has a time limit, so that a hang fails the suite instead of stalling CI.
+gtest_discover_tests(blocksim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
 # Test plugins for the plugin loader's success and error paths.
 foreach(p good clash abi no_entry)
