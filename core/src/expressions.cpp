@@ -60,7 +60,8 @@ void check_parameter_name(const std::string& name) {
 
 void ParameterTable::define(const std::string& name, Json value) {
   raw_[name] = std::move(value);
-  done_.erase(name);
+  done_.clear();  // values that used the old definition are stale
+  failed_.clear();
 }
 
 std::vector<std::string> ParameterTable::names() const {
@@ -71,6 +72,7 @@ std::vector<std::string> ParameterTable::names() const {
 
 Json ParameterTable::value(const std::string& name) {
   if (auto it = done_.find(name); it != done_.end()) return it->second;
+  if (auto it = failed_.find(name); it != failed_.end()) throw it->second;  // once per name
   auto it = raw_.find(name);
   if (it == raw_.end())
     throw ParamError("", "unknown parameter \"" + name + "\"", suggestion_hint(name, names()));
@@ -85,6 +87,13 @@ Json ParameterTable::value(const std::string& name) {
   Json v;
   try {
     v = resolve(it->second);
+  } catch (const ParamError& e) {
+    busy_[name] = false;
+    --depth_;
+    // Remembered, so a long broken chain costs linear time: every later look-up of a name on
+    // it fails at once instead of walking the chain again.
+    failed_.emplace(name, e);
+    throw;
   } catch (...) {
     busy_[name] = false;
     --depth_;

@@ -30,6 +30,7 @@ class ParameterTable {
 
  private:
   std::map<std::string, Json> raw_, done_;
+  std::map<std::string, ParamError> failed_;
   static constexpr int kMaxDependencyDepth = 256;  // value() recurses along a dependency chain
   std::map<std::string, bool> busy_;
   int depth_ = 0;

@@ -296,3 +296,16 @@ def test_long_names_are_shortened_and_pointers_escaped(cli, tmp_path):
     assert lines[0].startswith(f"{len(lines) - 1} problems in ")  # the count is the true one
     assert max(len(line) for line in r.stderr.splitlines()) < 1000
     assert "long.json:/blocks/2/params/a~1b~0c" in r.stderr  # RFC 6901 escapes
+
+
+def test_a_long_broken_parameter_chain_costs_linear_time(cli, tmp_path):
+    n = 100000
+    params = {f"a{i}": f"a{i + 1}+1" for i in range(n)}
+    params[f"a{n}"] = 1
+    start = time.monotonic()
+    r = run(cli, "validate", write(tmp_path / "chain.json", {"version": 1, "parameters": params,
+                                                             "blocks": []}), timeout=60)
+    elapsed = time.monotonic() - start
+    assert r.returncode == 2
+    assert "chain.json:/parameters/a0: " in r.stderr and "chain of more than 256" in r.stderr
+    assert elapsed < 20, elapsed  # about 3 s; walking the chain again per name took minutes
