@@ -109,10 +109,12 @@ int Diagram::port_position(const std::string& name) const {
 const BlockEntry& Diagram::entry(const std::string& name) const {
   auto it = index_.find(name);
   if (it == index_.end()) {
-    std::vector<std::string> names;
-    for (const auto& e : entries_) names.push_back(e.name);
+    std::vector<std::string> names;  // the first few thousand: a hint, not a listing
+    const std::size_t n =
+        suggestions_available() ? std::min<std::size_t>(entries_.size(), 5000) : 0;
+    for (std::size_t i = 0; i < n; ++i) names.push_back(entries_[i].name);
     throw DiagramError("unknown block \"" + name.substr(0, 60) + "\"",
-                       suggestion_hint(name, names));
+                       n ? suggestion_hint(name, names) : "");
   }
   return entries_[it->second];
 }

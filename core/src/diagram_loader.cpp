@@ -101,6 +101,7 @@ std::string canonical(const std::string& path) {
 // State shared by every document of one load: options, problems, files read, budgets.
 struct Session {
   Session(const Registry& r, const LoadOptions& o) : registry(r), options(o) {}
+  SuggestionBudget suggestions{50000000};  // "did you mean" work for the whole load (~50 ms)
   const Registry& registry;
   const LoadOptions& options;
   std::vector<std::string> problems;  // the first kMaxProblems
@@ -658,10 +659,11 @@ void apply_block_overrides(DiagramFile& f, const std::vector<Override>& block_ov
 void check_log(const Model& model, const Json& doc, const std::vector<std::string>& log,
                const std::string& origin, std::vector<std::string>& problems) {
   const bool top = doc.is_object() && doc.contains("log") && doc["log"].is_array();
+  std::vector<std::string> names;  // the first few thousand signals, for hints
+  for (std::size_t i = 0; i < model.signals().size() && i < 5000; ++i)
+    names.push_back(model.signals()[i].name);
   for (std::size_t i = 0; i < log.size(); ++i) {
     if (model.find_signal(log[i]) || model.find_block(log[i]) >= 0) continue;
-    std::vector<std::string> names;
-    for (const auto& sig : model.signals()) names.push_back(sig.name);
     const bool here = top && i < doc["log"].size() && doc["log"][i] == log[i];
     problems.push_back(origin + ":" + (here ? "/log/" + std::to_string(i) : "/simulation/log") +
                        ": cannot log " + quoted(log[i]) +

@@ -6,6 +6,27 @@
 
 namespace blocksim {
 
+// Suggestions cost (name length x candidate length) per candidate; a hostile file can ask for
+// thousands of them over thousands of names. Each call is capped (names over 64 characters get
+// none, at most 2e6 cells), and while a SuggestionBudget lives its thread's calls together get
+// at most `cells`; once spent, hints list names without ranking them.
+class SuggestionBudget {
+ public:
+  explicit SuggestionBudget(long cells);
+  ~SuggestionBudget();
+  SuggestionBudget(const SuggestionBudget&) = delete;
+  SuggestionBudget& operator=(const SuggestionBudget&) = delete;
+
+ private:
+  long cells_;
+  SuggestionBudget* previous_;
+  friend bool spend_suggestion_cells(long cells);
+  friend bool suggestions_available();
+};
+
+// False once this thread's SuggestionBudget is spent: callers can skip gathering candidates.
+bool suggestions_available();
+
 // The candidate closest to `name` by edit distance, or "" when none is plausibly meant.
 std::string closest_match(const std::string& name, const std::vector<std::string>& candidates);
 

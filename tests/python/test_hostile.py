@@ -309,3 +309,18 @@ def test_a_long_broken_parameter_chain_costs_linear_time(cli, tmp_path):
     assert r.returncode == 2
     assert "chain.json:/parameters/a0: " in r.stderr and "chain of more than 256" in r.stderr
     assert elapsed < 20, elapsed  # about 3 s; walking the chain again per name took minutes
+
+
+def test_many_misspelt_names_over_many_blocks_cost_linear_time(cli, tmp_path):
+    # 100,000 connections to misspelt blocks among 100,000: "did you mean" for each one was
+    # quadratic; the load's suggestion budget ranks the first few and lists the rest.
+    n = 100000
+    doc = {"version": 1, "blocks": [{"name": f"blk{i}", "type": "Gain"} for i in range(n)],
+           "connections": [[f"blk{i}.y", f"bkl{i}.u"] for i in range(n)]}
+    start = time.monotonic()
+    r = run(cli, "validate", write(tmp_path / "typos.json", doc), timeout=60)
+    elapsed = time.monotonic() - start
+    assert r.returncode == 2
+    assert r.stderr.startswith(f"{n} problems in ")
+    assert 'unknown block "bkl0". Hint: did you mean "blk0"?' in r.stderr
+    assert elapsed < 15, elapsed  # about 1.2 s on the CI machine
