@@ -614,8 +614,8 @@ class Run final : public OdeSystem {
       last = " (last event: " + result_.events.back().block + ": " + result_.events.back().what +
              " at t = " + fmt_time(result_.events.back().t) + ")";
     throw SolverError(cause + "the solver is stuck at t = " + fmt_time(t_new) + ": " +
-                          std::to_string(stalled_) +
-                          " steps in a row advanced less than 1e-12 s" + last,
+                          std::to_string(stalled_) + " steps in a row advanced less than 1e-12 s" +
+                          last,
                       last_nonfinite_.empty()
                           ? "look for a singularity or a discontinuity without a zero crossing"
                           : "the model cannot be evaluated past this time; check that block",
