@@ -13,6 +13,7 @@ option(BLOCKSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(BLOCKSIM_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(BLOCKSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(BLOCKSIM_BUILD_PYTHON "Build the Python module blocksim._core (set by pip install .)" OFF)
+option(BLOCKSIM_FUZZ "Build the libFuzzer targets (tests/fuzz/; clang only, ASan+UBSan)" OFF)
 
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -25,6 +26,17 @@ add_library(blocksim_warnings INTERFACE)
 target_compile_options(blocksim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror)
 if(BLOCKSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# Fuzzing: everything instrumented for libFuzzer's coverage and the sanitizers, -O1 -g whatever
+# the build type; only fuzz targets link libFuzzer itself (tests/fuzz/CMakeLists.txt). UBSan
+# findings abort, so that the fuzzer stops on them.
+if(BLOCKSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "BLOCKSIM_FUZZ needs clang: CC=clang CXX=clang++ cmake ...")
+  endif()
+  add_compile_options(-O1 -g -fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -41,4 +53,7 @@ if(BLOCKSIM_BUILD_TESTS)
 endif()
 if(BLOCKSIM_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(BLOCKSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

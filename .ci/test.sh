@@ -18,6 +18,9 @@ cmake --build build-asan -j"$(nproc)" --target blocksim_tests
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
   ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
 
+echo "== fuzzing (libFuzzer, 60 s)"
+FUZZ_SECONDS=60 bash .ci/fuzz.sh
+
 echo "== Python package (pip install ., scikit-build-core) and tests"
 .venv/bin/python -m pip install -q .
 # --timeout: a hang inside one test (even in-process, in C++) fails that test, not the whole run.

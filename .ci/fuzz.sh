@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# Fuzzes the diagram loader with libFuzzer (tests/fuzz/loader_fuzz.cpp) for a bounded time:
+# builds build-fuzz/ with clang (ASan + UBSan + libFuzzer, -O1 -g, library and target only),
+# replays tests/fuzz/regressions/, then fuzzes from a seed corpus of every diagram in diagrams/
+# and tests/bad_diagrams/. Fails on any crash, sanitizer report, leak, timeout or out-of-memory;
+# the input is left in build-fuzz/artifacts/.
+#
+#   FUZZ_SECONDS=60   fuzzing time (default 60)
+#   FUZZ_RUNS=N       stop after N executions instead (-runs=N)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+# clang and its runtime libraries (libclang_rt.fuzzer-x86_64.a is in libclang-rt-14-dev).
+missing=""
+for p in clang libclang-rt-14-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  echo "== installing apt packages:$missing"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing
+fi
+
+echo "== building build-fuzz/ (clang, libFuzzer + ASan + UBSan)"
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DBLOCKSIM_FUZZ=ON \
+  -DBLOCKSIM_BUILD_TESTS=OFF -DBLOCKSIM_BUILD_BENCHMARKS=OFF > build-fuzz-configure.log 2>&1 ||
+  { cat build-fuzz-configure.log; exit 1; }
+rm -f build-fuzz-configure.log
+cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-$(nproc)}" --target loader_fuzz
+fuzzer=$root/build-fuzz/tests/fuzz/loader_fuzz
+
+# Scratch space: the corpus (seeds plus what the fuzzer finds) and the base directory from
+# which fuzzed relative "file" subsystems resolve (a copy of diagrams/, so the shipped
+# subsystem files are there to be included).
+work=$(mktemp -d "${TMPDIR:-/tmp}/blocksim-fuzz.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/corpus" "$work/base" build-fuzz/artifacts
+cp -r diagrams/. "$work/base/"
+n=0
+while IFS= read -r -d '' f; do
+  n=$((n + 1))
+  cp "$f" "$work/corpus/seed_${n}_$(basename "$f")"
+done < <(find diagrams tests/bad_diagrams -name '*.json' -print0 | sort -z)
+echo "== seed corpus: $n files"
+
+export BLOCKSIM_FUZZ_BASE_DIR=$work/base
+# UBSan reports stop the run with a stack; leaks are detected at exit of every input.
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=0
+common=(-timeout=10 -rss_limit_mb=2048 -max_len=65536 -dict="$root/tests/fuzz/diagram.dict")
+
+regressions=(tests/fuzz/regressions/*)
+if [ -e "${regressions[0]}" ]; then
+  echo "== replaying ${#regressions[@]} saved crash inputs (tests/fuzz/regressions/)"
+  if ! "$fuzzer" "${common[@]}" "${regressions[@]}" > build-fuzz/regressions.log 2>&1; then
+    tail -n 60 build-fuzz/regressions.log
+    echo "fuzz: a saved crash input fails again (log: build-fuzz/regressions.log)"
+    exit 1
+  fi
+fi
+
+if [ -n "${FUZZ_RUNS:-}" ]; then limit=(-runs="$FUZZ_RUNS"); else limit=(-max_total_time="${FUZZ_SECONDS:-60}"); fi
+echo "== fuzzing: ${limit[*]}"
+log=$root/build-fuzz/fuzz.log
+status=0
+"$fuzzer" "${common[@]}" "${limit[@]}" -print_final_stats=1 \
+  -artifact_prefix="$root/build-fuzz/artifacts/" "$work/corpus" > "$log" 2>&1 || status=$?
+grep -E "^#[0-9]+[[:space:]]+(DONE|INITED)|stat::number_of_executed_units|stat::average_exec_per_sec|SUMMARY|ERROR|BUG" "$log" || true
+if [ "$status" -ne 0 ]; then
+  tail -n 60 "$log"
+  echo "fuzz: FAILED (exit $status); the input is in build-fuzz/artifacts/, the log in $log"
+  echo "minimise it: $fuzzer -minimize_crash=1 -runs=10000 build-fuzz/artifacts/crash-..."
+  exit 1
+fi
+echo "fuzz: ok"
