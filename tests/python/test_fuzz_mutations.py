@@ -874,10 +874,10 @@ def test_structured_mutants_never_crash_the_loader(cli, tmp_path):
     print(f"fuzz: {len(mutants)} mutants validated ({len(loaded)} loaded) in {t1 - t0:.1f} s; "
           f"{runs} runs in {t2 - t1:.1f} s (--timeout {'yes' if with_timeout else 'no'}); "
           f"Python API: {api} in {t3 - t2:.1f} s")
-    assert len(mutants) >= 200, "too few mutants in the time budget"
     if findings.items:
         print(findings.report())
     assert not findings.items, findings.report()
+    assert len(mutants) >= 200, "too few mutants in the time budget"
 
 
 def test_saved_regressions_through_the_cli(cli, tmp_path):
