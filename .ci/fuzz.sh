@@ -25,10 +25,10 @@ if [ -n "$missing" ]; then
 fi
 
 echo "== building build-fuzz/ (clang, libFuzzer + ASan + UBSan)"
+mkdir -p build-fuzz
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DBLOCKSIM_FUZZ=ON \
-  -DBLOCKSIM_BUILD_TESTS=OFF -DBLOCKSIM_BUILD_BENCHMARKS=OFF > build-fuzz-configure.log 2>&1 ||
-  { cat build-fuzz-configure.log; exit 1; }
-rm -f build-fuzz-configure.log
+  -DBLOCKSIM_BUILD_TESTS=OFF -DBLOCKSIM_BUILD_BENCHMARKS=OFF > build-fuzz/configure.log 2>&1 ||
+  { cat build-fuzz/configure.log; exit 1; }
 cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-$(nproc)}" --target loader_fuzz
 fuzzer=$root/build-fuzz/tests/fuzz/loader_fuzz
 
