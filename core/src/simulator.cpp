@@ -321,8 +321,9 @@ class Run final : public OdeSystem {
         continue;
       }
       std::vector<std::string> names;
-      for (const auto& s : sigs) names.push_back(s.name);
-      throw DiagramError("cannot log \"" + name + "\": no such signal",
+      for (std::size_t i = 0; i < sigs.size() && i < 5000; ++i) names.push_back(sigs[i].name);
+      const std::string shown = name.size() <= 200 ? name : name.substr(0, 197) + "...";
+      throw DiagramError("cannot log \"" + shown + "\": no such signal",
                          suggestion_hint(name, names));
     }
   }
@@ -483,8 +484,8 @@ class Run final : public OdeSystem {
     bool any = false;
     for (std::size_t i = 0; i < root_flags_.size(); ++i) {
       if (root_flags_[i] == 0) continue;
-      const auto [b, z] = zc_owner_[i];
-      const FlatBlock& fb = model_.blocks()[b];
+      const int b = zc_owner_[i].first, z = zc_owner_[i].second;  // (lambdas cannot capture
+      const FlatBlock& fb = model_.blocks()[b];                   // structured bindings)
       EventContext ec(&frame_, &fb.slots, &changed_);
       const bool rising = root_flags_[i] > 0;
       guarded(b, [&] { fb.block->on_zero_crossing(z, rising, ec); });
@@ -545,7 +546,7 @@ class Run final : public OdeSystem {
         const double g0 = zc_before_[i], g1 = zc_after_[i];
         const bool rising = g0 < 0 && g1 >= 0, falling = g0 > 0 && g1 <= 0;
         if (!rising && !falling) continue;
-        const auto [b, z] = zc_owner_[i];
+        const int b = zc_owner_[i].first, z = zc_owner_[i].second;
         const FlatBlock& fb = model_.blocks()[b];
         const Crossing dir = fb.block->zero_crossings()[z].direction;
         if ((dir == Crossing::Rising && !rising) || (dir == Crossing::Falling && !falling))
