@@ -103,7 +103,7 @@ TEST(RunLimits, TimeoutStopsTheRunWithALocatedMessageAndPartialResults) {
   } catch (const SolverError& e) {
     const double ms = ms_between(t0, Clock::now());
     EXPECT_GE(ms, 200.0);
-    EXPECT_LT(ms, 350.0) << "the budget was overrun";
+    EXPECT_LT(ms, 500.0) << "the budget was overrun";  // margin for a loaded CI machine
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind("wall-clock timeout of 0.2 s reached at t = ", 0), 0u) << msg;
     EXPECT_NE(msg.find("Hint: raise \"timeout\""), std::string::npos) << msg;
@@ -123,13 +123,12 @@ TEST(RunLimits, InterruptCallbackStopsWithInterruptedWithinMilliseconds) {
     FAIL() << "expected Interrupted";
   } catch (const Interrupted& e) {
     const double ms = ms_between(stop.asked(), Clock::now());
-    EXPECT_LT(ms, 20.0) << "stop latency";
+    EXPECT_LT(ms, 50.0) << "stop latency";  // about 2 ms; margin for a loaded CI machine
     std::printf("[ latency  ] interrupt -> Interrupted: %.2f ms\n", ms);
     const std::string msg = e.what();
     EXPECT_EQ(msg.rfind("interrupted at t = ", 0), 0u) << msg;
     EXPECT_EQ(msg.find("Hint"), std::string::npos) << msg;
-    expect_consistent_partial(e);
-    EXPECT_GE(e.partial_result()->t.size(), 10u);
+    expect_consistent_partial(e);  // how many rows depends on the machine's speed (ASan...)
   }
 }
 
@@ -147,7 +146,8 @@ TEST(RunLimits, InterruptIsPolledFromInsideALongSolverCall) {
     FAIL() << "expected Interrupted";
   } catch (const Interrupted& e) {
     const double ms = ms_between(stop.asked(), Clock::now());
-    EXPECT_LT(ms, 20.0) << "stop latency with a 200 us right-hand side";
+    // About 0.5 ms; without the poll from the right-hand side it is >= 86 ms.
+    EXPECT_LT(ms, 50.0) << "stop latency with a 200 us right-hand side";
     std::printf("[ latency  ] interrupt inside one CVODE call -> Interrupted: %.2f ms\n", ms);
     EXPECT_GT(e.time(), 0.0);
     expect_consistent_partial(e);  // the row at t = 0

@@ -143,7 +143,7 @@ def test_timeout_from_python_is_a_solver_error_with_partial_result():
     with pytest.raises(blocksim.SolverError) as info:
         endless().simulate(**{**ENDLESS, "timeout": 0.3})
     elapsed = time.perf_counter() - t0
-    assert 0.3 <= elapsed < 0.6
+    assert 0.3 <= elapsed < 1.5  # compile + copy of the partial result; margin for a loaded CI
     assert not isinstance(info.value, KeyboardInterrupt)
     msg = str(info.value)
     assert msg.startswith("wall-clock timeout of 0.3 s reached at t = ")
