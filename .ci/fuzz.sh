@@ -11,18 +11,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 # clang and its runtime libraries (libclang_rt.fuzzer-x86_64.a is in libclang-rt-14-dev).
-missing=""
-for p in clang libclang-rt-14-dev; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
-done
-if [ -n "$missing" ]; then
-  echo "== installing apt packages:$missing"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing
-fi
+bash .ci/apt-install.sh clang libclang-rt-14-dev
 
 echo "== building build-fuzz/ (clang, libFuzzer + ASan + UBSan)"
 mkdir -p build-fuzz

@@ -4,21 +4,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
-
 APT_PACKAGES="build-essential cmake git pkg-config libsundials-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libmuparser-dev libcli11-dev clang-format graphviz
   python3-dev python3-venv"
-missing=""
-for p in $APT_PACKAGES; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
-done
-if [ -n "$missing" ]; then
-  echo "== installing apt packages:$missing"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing
-fi
+# shellcheck disable=SC2086
+bash .ci/apt-install.sh $APT_PACKAGES
 
 echo "== Python virtual environment (.venv)"
 if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi

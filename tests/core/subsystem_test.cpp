@@ -124,6 +124,15 @@ Diagram pi_controller() {
   return d;
 }
 
+// A subsystem that is only a wire: u -> y.
+Diagram pass_through() {
+  Diagram d;
+  d.add("Inport", "u");
+  d.add("Outport", "y");
+  d.connect("u.y", "y.u");
+  return d;
+}
+
 // Plant subsystem: a lag, x' = (u - x) / 0.5, y = x.
 Diagram plant() { return lag(0.5); }
 
@@ -225,10 +234,7 @@ TEST(Subsystem, OutputFedBackToItsOwnInputThroughAnotherSubsystem) {
   feed.connect("y_in.y", "e.u2");
   feed.connect("e.y", "x.u");
   feed.connect("x.y", "y.u");
-  Diagram pass;
-  pass.add("Inport", "u");
-  pass.add("Outport", "y");
-  pass.connect("u.y", "y.u");
+  const Diagram pass = pass_through();
   Diagram d;
   d.add("Constant", "c");
   d.add_subsystem("feed", feed);
@@ -244,10 +250,7 @@ TEST(Subsystem, OutputFedBackToItsOwnInputThroughAnotherSubsystem) {
 }
 
 TEST(Subsystem, WireLoopThroughSubsystemPortsIsAnErrorNotACrash) {
-  Diagram pass;
-  pass.add("Inport", "u");
-  pass.add("Outport", "y");
-  pass.connect("u.y", "y.u");
+  const Diagram pass = pass_through();
   Diagram d;
   d.add_subsystem("a", pass);
   d.add_subsystem("b", pass);
@@ -309,10 +312,7 @@ TEST(Subsystem, WideFanOutAndLongChainsCompileInLinearTime) {
     d.add("Gain", "t" + std::to_string(i));
     d.connect("c.y", "t" + std::to_string(i) + ".u");
   }
-  Diagram pass;
-  pass.add("Inport", "u");
-  pass.add("Outport", "y");
-  pass.connect("u.y", "y.u");
+  const Diagram pass = pass_through();
   std::string prev = "c.y";
   for (int i = 0; i < 2000; ++i) {
     const std::string name = "p" + std::to_string(i);
