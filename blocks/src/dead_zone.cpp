@@ -16,7 +16,6 @@ const ParamTable<DeadZone::Params>& DeadZone::param_table() {
 }
 
 DeadZone::DeadZone(const Params& p) : start_(p.start), end_(p.end), width_(p.width) {
-  using support::format_number;
   if (!std::isfinite(start_))
     throw ParamError("start", "must be finite, got " + format_number(start_));
   if (!std::isfinite(end_)) throw ParamError("end", "must be finite, got " + format_number(end_));

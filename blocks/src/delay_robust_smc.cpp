@@ -6,11 +6,7 @@
 namespace blocksim {
 
 namespace {
-std::string num(double x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
+std::string num(double x) { return format_number(x); }
 }  // namespace
 
 const ParamTable<DelayRobustSMC::Params>& DelayRobustSMC::param_table() {

@@ -30,7 +30,6 @@ Integrator::Integrator(const Params& p)
       per_((has_lower_ ? 1 : 0) + (has_upper_ ? 1 : 0)),
       reset_(Reset::None),
       side_(0) {
-  using support::format_number;
   if (width_ < 1) throw ParamError("x0", "must have at least one element");
   if (std::isnan(lower_) || std::isnan(upper_) || !(lower_ < upper_))
     throw ParamError(

@@ -19,7 +19,6 @@ const ParamTable<Pulse::Params>& Pulse::param_table() {
 }
 
 Pulse::Pulse(const Params& p) : p_(p), high_(p.duty * p.period) {
-  using support::format_number;
   if (!(p.period > 0) || !std::isfinite(p.period))
     throw ParamError("period", "must be > 0, got " + format_number(p.period));
   if (!(p.duty >= 0 && p.duty <= 1))

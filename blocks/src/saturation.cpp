@@ -22,7 +22,6 @@ Saturation::Saturation(const Params& p)
       has_lower_(std::isfinite(p.lower)),
       has_upper_(std::isfinite(p.upper)),
       per_((std::isfinite(p.lower) ? 1 : 0) + (std::isfinite(p.upper) ? 1 : 0)) {
-  using support::format_number;
   if (std::isnan(lower_) || std::isnan(upper_) || !(lower_ < upper_))
     throw ParamError(
         "upper",

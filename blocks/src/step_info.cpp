@@ -52,7 +52,7 @@ ParamCheck open_unit() {
 
 void check_fraction(const char* name, double v) {
   if (!(v > 0.0 && v < 1.0))
-    throw ParamError(name, "must be in (0, 1), got " + support::format_number(v),
+    throw ParamError(name, "must be in (0, 1), got " + format_number(v),
                      "a fraction of the step size final - initial");
 }
 
@@ -78,7 +78,6 @@ const ParamTable<StepInfo::Params>& StepInfo::param_table() {
 }
 
 StepInfo::StepInfo(const Params& p) : p_(p) {
-  using support::format_number;
   for (const auto& [name, v] : {std::pair<const char*, double>{"final", p.final},
                                 {"initial", p.initial},
                                 {"t_step", p.t_step}})

@@ -67,13 +67,6 @@ inline std::string element_name(const char* name, int k, int width) {
   return width == 1 ? std::string(name) : std::string(name) + "[" + std::to_string(k) + "]";
 }
 
-// A number for messages, as the parameter checks print it (0.1, 1e-06, inf).
-inline std::string format_number(double x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
-
 // Sampled blocks (ZeroOrderHold, UnitDelay) read their input at a sample hit. The engine runs all
 // sample hits of an instant in one pass before it re-evaluates outputs, so an input coming from
 // another block sampled at the same instant (ZeroOrderHold -> UnitDelay) still shows its value

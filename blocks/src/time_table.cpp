@@ -18,7 +18,6 @@ const ParamTable<TimeTable::Params>& TimeTable::param_table() {
 
 TimeTable::TimeTable(const Params& p)
     : time_(p.time), values_(p.values), n_(static_cast<int>(p.time.size())) {
-  using support::format_number;
   if (time_.empty()) throw ParamError("time", "must have at least one breakpoint");
   if (values_.size() != time_.size())
     throw ParamError("values", "must have as many elements as time (" +

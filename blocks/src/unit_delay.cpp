@@ -59,8 +59,8 @@ void UnitDelay::on_time_event(EventContext& ctx) const {
   double* xd = ctx.xd_mut();
   if (xd[2 * width_ + 1] >= support::kMaxRecaptures)
     throw SolverError("UnitDelay: the input still changes after " +
-                          support::format_number(support::kMaxRecaptures) +
-                          " re-samplings at the hit at t = " + support::format_number(ctx.time()),
+                          format_number(support::kMaxRecaptures) +
+                          " re-samplings at the hit at t = " + format_number(ctx.time()),
                       "another sampled block upstream does not settle at this instant", ctx.time());
   const double* u = ctx.input(0);
   for (int k = 0; k < width_; ++k) xd[width_ + k] = u[k];

@@ -56,8 +56,8 @@ void ZeroOrderHold::on_time_event(EventContext& ctx) const {
   double* xd = ctx.xd_mut();
   if (xd[width_ + 1] >= support::kMaxRecaptures)
     throw SolverError("ZeroOrderHold: the input still changes after " +
-                          support::format_number(support::kMaxRecaptures) +
-                          " re-samplings at the hit at t = " + support::format_number(ctx.time()),
+                          format_number(support::kMaxRecaptures) +
+                          " re-samplings at the hit at t = " + format_number(ctx.time()),
                       "the hold passes its input through at a hit, so a loop through it needs "
                       "another delay: use a UnitDelay in the loop",
                       ctx.time());

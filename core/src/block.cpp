@@ -7,11 +7,7 @@
 
 namespace blocksim {
 namespace {
-std::string num(double x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
+std::string num(double x) { return format_number(x); }
 }  // namespace
 
 int Block::input_index(std::string_view name) const {

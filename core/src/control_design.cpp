@@ -12,12 +12,7 @@
 namespace blocksim {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(10);
-  os << x;
-  return os.str();
-}
+std::string num(double x) { return format_number(x, 10); }
 
 std::string unique_name(const Diagram& d, const std::string& base) {
   if (!d.has_block(base)) return base;

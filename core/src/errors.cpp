@@ -1,5 +1,8 @@
 #include "blocksim/errors.hpp"
 
+#include <algorithm>
+#include <sstream>
+
 namespace blocksim {
 namespace {
 
@@ -68,6 +71,20 @@ std::string describe_block(const std::string& name, const std::string& type) {
   std::string s = "block \"" + cut(name) + "\"";
   if (!type.empty()) s += " (type " + cut(type) + ")";
   return s;
+}
+
+std::string format_number(double x, int precision) {
+  std::ostringstream os;
+  os.precision(precision);
+  os << x;
+  std::string s = os.str();
+  const auto e = s.find('e');
+  if (e == std::string::npos) return s;
+  std::string exp = s.substr(e + 1);  // "+13", "-06"
+  const bool neg = !exp.empty() && exp[0] == '-';
+  if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) exp.erase(0, 1);
+  exp.erase(0, std::min(exp.find_first_not_of('0'), exp.size() - 1));
+  return s.substr(0, e) + "e" + (neg ? "-" : "") + exp;
 }
 
 }  // namespace blocksim

@@ -299,7 +299,7 @@ Model::Model(const Diagram& diagram) {
   throw DiagramError(
       "algebraic loop: " + text,
       "break the loop with a block whose output does not feed through "
-      "(Integrator, TransferFunction with more poles than zeros, UnitDelay, Memory)");
+      "(Integrator, TransferFunction with more poles than zeros, UnitDelay, TransportDelay)");
 }
 
 const SignalInfo* Model::find_signal(const std::string& name) const {

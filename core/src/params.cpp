@@ -27,11 +27,7 @@ const char* to_string(ParamKind kind) {
 
 namespace {
 
-std::string num(double x) {
-  std::ostringstream os;
-  os << x;
-  return os.str();
-}
+std::string num(double x) { return format_number(x); }
 
 std::string json_kind(const Json& v) {
   if (v.is_boolean()) return "boolean";

@@ -18,26 +18,10 @@ namespace {
 
 std::string fmt_time(double t) {
   if (std::isnan(t)) return "an undefined time";  // never print "t = nan" to a user
-  std::ostringstream os;
-  os.precision(10);
-  os << t;
-  return os.str();
+  return format_number(t, 10);
 }
 
-// %g with `precision` digits, without the exponent's plus sign and leading zeros: 1e13, 1e-12.
-std::string fmt_num(double x, int precision = 6) {
-  std::ostringstream os;
-  os.precision(precision);
-  os << x;
-  std::string s = os.str();
-  const auto e = s.find('e');
-  if (e == std::string::npos) return s;
-  std::string exp = s.substr(e + 1);
-  const bool neg = !exp.empty() && exp[0] == '-';
-  if (!exp.empty() && (exp[0] == '+' || exp[0] == '-')) exp.erase(0, 1);
-  exp.erase(0, std::min(exp.find_first_not_of('0'), exp.size() - 1));
-  return s.substr(0, e) + "e" + (neg ? "-" : "") + exp;
-}
+std::string fmt_num(double x, int precision = 6) { return format_number(x, precision); }
 
 // A count in a message: exact below a million, else three digits (1e13 samples).
 std::string fmt_count(double n) {

@@ -48,7 +48,7 @@ TEST(Demux, ParameterErrors) {
   Diagram d;
   EXPECT_THROW_MSG(d.add("Demux", "s", {{"widths", {2.0, 0.5}}}), ParamError,
                    "block \"s\" (type Demux)",
-                   "parameter \"widths[1]\": must be in [1, 1e+06], got 0.5");
+                   "parameter \"widths[1]\": must be in [1, 1e6], got 0.5");
   EXPECT_THROW_MSG(d.add("Demux", "s", {{"widths", {2.5}}}), ParamError,
                    "parameter \"widths\": widths[0] must be a whole number in [1, 1e+06], got 2.5");
   Demux::Params p;

@@ -69,4 +69,8 @@ class Interrupted : public SolverError {
 // `block "pid" (type Pid)`: the way every message names a block.
 std::string describe_block(const std::string& name, const std::string& type);
 
+// A number as messages print it: %g with `precision` significant digits and a short exponent
+// (0.1, 1e-6, 1e13, inf, nan).
+std::string format_number(double x, int precision = 6);
+
 }  // namespace blocksim
