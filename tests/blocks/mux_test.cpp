@@ -38,8 +38,7 @@ TEST(Mux, WidthMismatchIsCaughtAtConnect) {
 TEST(Mux, ParameterErrors) {
   Diagram d;
   EXPECT_THROW_MSG(d.add("Mux", "m", {{"widths", {1.0, 0.0}}}), ParamError,
-                   "block \"m\" (type Mux)",
-                   "parameter \"widths[1]\": must be in [1, 1e6], got 0");
+                   "block \"m\" (type Mux)", "parameter \"widths[1]\": must be in [1, 1e6], got 0");
   EXPECT_THROW_MSG(d.add("Mux", "m", {{"widths", {1.5}}}), ParamError,
                    "parameter \"widths\": widths[0] must be a whole number in [1, 1e+06], got 1.5");
   EXPECT_THROW_MSG(d.add("Mux", "m", {{"widths", Json::array()}}), ParamError,
