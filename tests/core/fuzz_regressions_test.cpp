@@ -13,6 +13,7 @@
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
 #include "blocksim/simulator.hpp"
+#include "fuzz/bounded_options.hpp"
 
 using namespace blocksim;
 namespace fs = std::filesystem;
@@ -47,18 +48,6 @@ std::vector<fs::path> regression_inputs() {
   return out;
 }
 
-// The fuzz target's small budget (tests/fuzz/loader_fuzz.cpp).
-SimOptions bounded(SimOptions o) {
-  if (o.t_end > o.t_start + 1.0) o.t_end = o.t_start + 1.0;
-  o.max_steps = std::min(o.max_steps, 2000L);
-  const double span = o.t_end - o.t_start;
-  if (o.output_step > 0 && span > 0 && span / o.output_step > 200) o.output_step = span / 200;
-  if (o.output_times.size() > 200) o.output_times.resize(200);
-  o.max_samples = std::min(o.max_samples, 5000L);
-  o.timeout = 5.0;
-  return o;
-}
-
 // Loads (and if that works, saves, reloads and simulates) one input; returns what happened.
 std::string exercise(const std::function<DiagramFile()>& load) {
   DiagramFile f;
@@ -75,7 +64,7 @@ std::string exercise(const std::function<DiagramFile()>& load) {
     ADD_FAILURE() << "the saved diagram does not load again: " << e.what();
   }
   try {
-    simulate(f.diagram, bounded(f.options));
+    simulate(f.diagram, bounded(f.options, 5.0));
     return "ran";
   } catch (const Error& e) {
     return std::string("run failed: ") + e.what();

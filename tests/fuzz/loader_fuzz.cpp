@@ -23,6 +23,7 @@
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
 #include "blocksim/simulator.hpp"
+#include "bounded_options.hpp"
 
 #ifndef BLOCKSIM_SOURCE_DIR
 #define BLOCKSIM_SOURCE_DIR "."
@@ -44,23 +45,6 @@ bool env_flag(const char* name, bool fallback) {
   std::fprintf(stderr, "\n==== loader_fuzz: BUG during %s: %s\n", stage, what);
   std::fflush(stderr);
   std::abort();
-}
-
-// A small, bounded version of the diagram's own settings: at most 1 s of model time, 2000
-// solver steps, about 200 output rows and 1 s of wall time. Invalid settings stay invalid (the
-// simulator must reject them with a ParamError), so only sane values are shrunk.
-blocksim::SimOptions bounded(blocksim::SimOptions o) {
-  if (o.t_end > o.t_start + 1.0) o.t_end = o.t_start + 1.0;
-  o.max_steps = std::min(o.max_steps, 2000L);
-  const double span = o.t_end - o.t_start;
-  if (o.output_step > 0 && span > 0 && span / o.output_step > 200) o.output_step = span / 200;
-  if (o.output_times.size() > 200) o.output_times.resize(200);
-  o.max_samples = std::min(o.max_samples, 5000L);
-  o.max_consecutive_events = std::min(o.max_consecutive_events, 100);
-  o.timeout = 1.0;
-  o.progress = nullptr;
-  o.interrupt = nullptr;
-  return o;
 }
 
 void fuzz_one(const std::string& text) {
@@ -97,7 +81,7 @@ void fuzz_one(const std::string& text) {
   }
   if (g_simulate) {
     try {
-      blocksim::simulate(df.diagram, bounded(df.options));
+      blocksim::simulate(df.diagram, bounded(df.options, 1.0));
     } catch (const blocksim::Error&) {
     }
   }
