@@ -21,10 +21,16 @@ UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1 \
 echo "== fuzzing (libFuzzer, 60 s)"
 FUZZ_SECONDS=60 bash .ci/fuzz.sh
 
-echo "== Python package (pip install ., scikit-build-core) and tests"
-.venv/bin/python -m pip install -q .
+echo "== Python package (a wheel built once by scikit-build-core, installed into .venv) and tests"
+wheels=$(mktemp -d)
+trap 'rm -rf "$wheels"' EXIT
+.venv/bin/python -m pip wheel -q . -w "$wheels" --no-deps
+.venv/bin/python -m pip install -q --force-reinstall --no-deps "$wheels"/blocksim-*.whl
 # --timeout: a hang inside one test (even in-process, in C++) fails that test, not the whole run.
 MPLBACKEND=Agg .venv/bin/python -m pytest -q --timeout=600 tests/python
+
+echo "== installed package: the paper job from a fresh venv outside the repository"
+bash .ci/installed-paper-test.sh "$wheels"
 
 echo "== installed package: out-of-tree custom block (program + plugin)"
 bash .ci/consumer-test.sh

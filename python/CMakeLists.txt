@@ -18,3 +18,9 @@ target_compile_options(_core PRIVATE -Wno-shadow)
 set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS _core LIBRARY DESTINATION blocksim)
 install(TARGETS blocksim LIBRARY DESTINATION blocksim)
+# The diagrams the paper reproduction runs (python -m blocksim.paper), as package data laid out
+# like the source tree's diagrams/ (paper/ with its subsystems, and the non-paper loop of the
+# generalisation), so the job runs from an installed package.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/diagrams/paper/ DESTINATION blocksim/diagrams/paper)
+install(FILES ${PROJECT_SOURCE_DIR}/diagrams/mass_spring_damper_pid.json
+        DESTINATION blocksim/diagrams)
