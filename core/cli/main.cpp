@@ -1,8 +1,8 @@
 // The blocksim command-line tool.
-//   blocksim run FILE [--set NAME=VALUE]... [--t-end T] [--out results.csv|.json] [--log SIG]...
-//                     [--timeout S] [--allow-plugins]
+//   blocksim run FILE [--set NAME=VALUE]... [--sim SETTING=VALUE]... [--t-end T] [--timeout S]
+//                     [--out results.csv|.json] [--log SIG]... [--allow-plugins]
 //   blocksim validate FILE...
-//   blocksim describe [TYPE] [--markdown] [--json-schema]
+//   blocksim describe [TYPE] [--markdown] [--json-schema] [--simulation]
 //   blocksim graph FILE
 //   blocksim stepinfo FILE --signal S --final F [--t-step T] [--derivative S] [--json]
 //   blocksim identify FILE --signal S --final F [--t-step T] [--dead-time T] [--fit-delay]
@@ -74,16 +74,29 @@ void write_partial(const SolverError& e, const std::string& out, const char* bef
                e.partial_result()->t.size(), before, out.c_str());
 }
 
-int run(const std::string& file, const std::vector<std::string>& sets, double t_end,
-        const double* timeout, const std::string& out, const std::vector<std::string>& log,
-        bool quiet, bool allow_plugins) {
+// "--sim rtol=1e-9": the value is JSON when it parses as JSON, else a string ("--sim
+// solver=adams").
+Json parse_settings(const std::vector<std::string>& sims) {
+  Json out = Json::object();
+  for (const auto& s : sims) {
+    const Override o = parse_override(s);
+    if (o.target.find('.') != std::string::npos)
+      throw ParamError(o.target, "not a simulation setting", "blocksim describe --simulation");
+    out[o.target] = o.value;
+  }
+  return out;
+}
+
+// The diagram's settings, then --sim SETTING=VALUE, read and checked by the settings' table
+// like the "simulation" object of the file.
+int run(const std::string& file, const std::vector<std::string>& sets, const Json& settings,
+        const std::string& out, bool quiet, bool allow_plugins) {
   LoadOptions load;
   load.overrides = parse_overrides(sets);
   if (allow_plugins) load.plugins = PluginPolicy::Allow;
   DiagramFile df = load_diagram_file(file, load);
-  if (t_end > 0) df.options.t_end = t_end;
-  if (timeout) df.options.timeout = *timeout;
-  if (!log.empty()) df.options.log = log;
+  df.options = sim_options_from_json(settings, df.options);
+  check_sim_options(df.options);
   if (!quiet) df.options.progress = progress_bar(df.options.t_start, df.options.t_end);
   df.options.interrupt = [] { return g_interrupted != 0; };
   catch_sigint();
@@ -269,13 +282,15 @@ int main(int argc, char** argv) {
   app.add_option("--plugin", plugins, "load block types from a plugin library (repeatable)");
 
   std::string file, out;
-  std::vector<std::string> sets, log, files;
+  std::vector<std::string> sets, sims, log, files;
   double t_end = 0, timeout = 0;
   bool quiet = false;
   auto* run_cmd = app.add_subcommand("run", "simulate a diagram file");
   run_cmd->add_option("file", file, "diagram (.json)")->required();
   run_cmd->add_option("--set", sets,
                       "override: NAME=VALUE (diagram parameter) or BLOCK.PARAM=VALUE");
+  run_cmd->add_option("--sim", sims,
+                      "simulation setting: SETTING=VALUE (blocksim describe --simulation)");
   run_cmd->add_option("--t-end", t_end, "final time (overrides the diagram's)");
   run_cmd->add_option("--timeout", timeout,
                       "wall-clock budget in seconds, 0: none (overrides the diagram's)");
@@ -290,11 +305,14 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("files", files, "diagrams (.json)")->required();
 
   std::string type;
-  bool markdown = false, schema = false;
+  bool markdown = false, schema = false, simulation = false;
   auto* describe_cmd = app.add_subcommand("describe", "document block types");
   describe_cmd->add_option("type", type, "a block type (default: list all)");
   describe_cmd->add_flag("--markdown", markdown, "the full reference in Markdown (docs/blocks.md)");
   describe_cmd->add_flag("--json-schema", schema, "the JSON Schema of diagram files");
+  describe_cmd->add_flag("--simulation", simulation,
+                         "the simulation settings (with --markdown: the table of "
+                         "docs/diagram-format.md)");
 
   auto* graph_cmd = app.add_subcommand("graph", "print a diagram as Graphviz DOT");
   graph_cmd->add_option("file", file, "diagram (.json)")->required();
@@ -334,9 +352,13 @@ int main(int argc, char** argv) {
 
   try {
     for (const auto& p : plugins) load_plugin(p);
-    if (*run_cmd)
-      return run(file, sets, t_end, run_cmd->count("--timeout") ? &timeout : nullptr, out, log,
-                 quiet, allow_plugins);
+    if (*run_cmd) {
+      Json settings = parse_settings(sims);  // the shortcuts are settings too
+      if (run_cmd->count("--t-end")) settings["t_end"] = t_end;
+      if (run_cmd->count("--timeout")) settings["timeout"] = timeout;
+      if (!log.empty()) settings["log"] = log;
+      return run(file, sets, settings, out, quiet, allow_plugins);
+    }
     if (*validate_cmd) {
       int status = kOk;
       for (const auto& f : files) {
@@ -359,7 +381,9 @@ int main(int argc, char** argv) {
       return status;
     }
     if (*describe_cmd) {
-      if (schema)
+      if (simulation)
+        std::cout << (markdown ? describe_sim_options_markdown() : describe_sim_options_text());
+      else if (schema)
         std::cout << diagram_json_schema(default_registry()).dump(2) << "\n";
       else if (markdown)
         std::cout << describe_markdown(default_registry());

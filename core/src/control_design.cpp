@@ -171,9 +171,9 @@ StepMetrics measure_step(const DiagramFile& f, const std::string& signal, const 
   doc["blocks"].push_back({{"name", name}, {"type", "StepInfo"}, {"params", params}});
   doc["connections"].push_back(Json::array({sig, name + ".u"}));
   if (!dsig.empty()) doc["connections"].push_back(Json::array({dsig, name + ".u_dot"}));
-  if (doc.contains("log")) {
-    doc["log"].push_back(sig);
-    doc["log"].push_back(name);
+  if (doc["simulation"].contains("log")) {
+    doc["simulation"]["log"].push_back(sig);
+    doc["simulation"]["log"].push_back(name);
   }
   const DiagramFile g =
       load_diagram_json(doc, f.path.empty() ? "<step metrics>" : f.path, dir_of(f.path));

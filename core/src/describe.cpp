@@ -3,6 +3,8 @@
 #include <memory>
 #include <sstream>
 
+#include "blocksim/sim_options.hpp"
+
 namespace blocksim {
 namespace {
 
@@ -38,6 +40,39 @@ std::string ports_text(const Block& b) {
   os << "\nstates: " << b.num_states() << " continuous, " << b.num_discrete_states()
      << " discrete; zero crossings: " << b.zero_crossings().size() << "\n";
   return os.str();
+}
+
+// The JSON Schema of one parameter or setting; numbers may be expressions (strings).
+Json param_schema(const ParamSpec& s, const Json& dflt) {
+  const Json str = {{"type", "string"}};
+  Json p;
+  switch (s.kind) {
+    case ParamKind::Number:
+      p = {{"$ref", "#/definitions/number"}};
+      break;
+    case ParamKind::Integer:
+      p = {{"anyOf", Json::array({{{"type", "integer"}}, str})}};
+      break;
+    case ParamKind::Boolean:
+      p = {{"type", "boolean"}};
+      break;
+    case ParamKind::String:
+      p = str;
+      if (!s.check.choices.empty()) p["enum"] = s.check.choices;
+      break;
+    case ParamKind::Vector:
+      p = {{"$ref", "#/definitions/vector"}};
+      break;
+    case ParamKind::Matrix:
+      p = {{"$ref", "#/definitions/matrix"}};
+      break;
+    case ParamKind::Strings:
+      p = {{"type", "array"}, {"items", str}};
+      break;
+  }
+  p["description"] = s.doc + (s.unit.empty() ? "" : " [" + s.unit + "]");
+  p["default"] = dflt;
+  return p;
 }
 
 }  // namespace
@@ -82,13 +117,44 @@ std::string describe_markdown(const Registry& r) {
            << (p.feedthrough.empty() ? "no direct feedthrough" : "") << " |\n";
       os << "\n";
     }
-    if (t.params.empty()) continue;
-    os << "| parameter | kind | default | unit | allowed | description |\n"
-          "|---|---|---|---|---|---|\n";
-    for (const auto& s : t.params)
-      os << "| `" << s.name << "` | " << to_string(s.kind) << " | `"
-         << value_text(t.defaults[s.name]) << "` | " << s.unit << " | " << check_text(s) << " | "
-         << s.doc << " |\n";
+    if (!t.params.empty()) os << param_table_markdown(t.params, t.defaults, "parameter");
+  }
+  return os.str();
+}
+
+std::string param_table_markdown(const std::vector<ParamSpec>& specs, const Json& defaults,
+                                 const std::string& first_column) {
+  std::ostringstream os;
+  os << "| " << first_column << " | kind | default | unit | allowed | description |\n"
+     << "|---|---|---|---|---|---|\n";
+  for (const auto& s : specs) {
+    std::string doc = s.doc;  // a "|" would end the cell
+    for (std::size_t i = doc.find('|'); i != std::string::npos; i = doc.find('|', i + 2))
+      doc.replace(i, 1, "\\|");
+    os << "| `" << s.name << "` | " << to_string(s.kind) << " | `"
+       << (defaults.contains(s.name) ? value_text(defaults[s.name]) : "") << "` | " << s.unit
+       << " | " << check_text(s) << " | " << doc << " |\n";
+  }
+  return os.str();
+}
+
+std::string describe_sim_options_markdown() {
+  const auto& t = sim_option_table();
+  return param_table_markdown(t.specs(), t.to_json(SimOptions{}), "setting");
+}
+
+std::string describe_sim_options_text() {
+  const auto& t = sim_option_table();
+  const Json defaults = t.to_json(SimOptions{});
+  std::ostringstream os;
+  os << "simulation settings (\"simulation\" in a diagram file, simulate(**settings) in Python, "
+        "--sim NAME=VALUE on the command line):\n";
+  for (const auto& s : t.specs()) {
+    os << "  " << s.name << " (" << to_string(s.kind);
+    if (!s.unit.empty()) os << ", " << s.unit;
+    os << ") = " << value_text(defaults[s.name]);
+    if (const auto c = check_text(s); !c.empty()) os << ", " << c;
+    os << ": " << s.doc << "\n";
   }
   return os.str();
 }
@@ -108,33 +174,7 @@ Json diagram_json_schema(const Registry& r) {
   for (const auto& type : r.names()) {
     const BlockType& t = r.get(type);
     Json props = Json::object();
-    for (const auto& s : t.params) {
-      Json p;
-      switch (s.kind) {
-        case ParamKind::Number:
-          p = {{"$ref", "#/definitions/number"}};
-          break;
-        case ParamKind::Integer:
-          p = {{"anyOf", Json::array({{{"type", "integer"}}, str})}};
-          break;
-        case ParamKind::Boolean:
-          p = {{"type", "boolean"}};
-          break;
-        case ParamKind::String:
-          p = {{"type", "string"}};
-          if (!s.check.choices.empty()) p["enum"] = s.check.choices;
-          break;
-        case ParamKind::Vector:
-          p = {{"$ref", "#/definitions/vector"}};
-          break;
-        case ParamKind::Matrix:
-          p = {{"$ref", "#/definitions/matrix"}};
-          break;
-      }
-      p["description"] = s.doc + (s.unit.empty() ? "" : " [" + s.unit + "]");
-      p["default"] = t.defaults[s.name];
-      props[s.name] = p;
-    }
+    for (const auto& s : t.params) props[s.name] = param_schema(s, t.defaults[s.name]);
     blocks.push_back(
         {{"type", "object"},
          {"description", t.doc},
@@ -174,24 +214,11 @@ Json diagram_json_schema(const Registry& r) {
               {{"from", port},
                {"to",
                 {{"anyOf", Json::array({port, {{"type", "array"}, {"items", port}}})}}}}}}})}};
-  Json sim = {{"type", "object"},
-              {"additionalProperties", false},
-              {"properties",
-               {{"t_start", num},
-                {"t_end", num},
-                {"solver", {{"enum", {"bdf", "adams"}}}},
-                {"rtol", num},
-                {"atol", num},
-                {"max_step", num},
-                {"initial_step", num},
-                {"max_steps", num},
-                {"output_step", num},
-                {"output_times", defs["vector"]},
-                {"log_steps", {{"type", "boolean"}}},
-                {"log_events", {{"type", "boolean"}}},
-                {"max_consecutive_events", num},
-                {"max_samples", num},
-                {"timeout", num}}}};
+  Json sim_props = Json::object();
+  const auto& sim_table = sim_option_table();
+  const Json sim_defaults = sim_table.to_json(SimOptions{});
+  for (const auto& s : sim_table.specs()) sim_props[s.name] = param_schema(s, sim_defaults[s.name]);
+  const Json sim = {{"type", "object"}, {"additionalProperties", false}, {"properties", sim_props}};
   return {{"$schema", "http://json-schema.org/draft-07/schema#"},
           {"title", "blocksim diagram (format version 1)"},
           {"type", "object"},

@@ -587,17 +587,21 @@ class Loader {
       problem("/simulation", "must be an object", "");
       return;
     }
-    const auto& keys = sim_option_names();
-    Json resolved = Json::object();  // known keys, expressions evaluated
+    const auto& table = sim_option_table();
+    Json resolved = Json::object();  // known keys, expressions evaluated in numeric settings
     for (auto it = s.begin(); it != s.end(); ++it) {
-      if (std::find(keys.begin(), keys.end(), it.key()) == keys.end()) {
+      const ParamSpec* spec = table.find(it.key());
+      if (!spec) {
+        std::vector<std::string> keys;
+        for (const auto& row : table.specs()) keys.push_back(row.name);
         problem("/simulation/" + token(it.key()),
                 "unknown setting \"" + it.key().substr(0, 60) + "\"",
                 suggestion_hint(it.key(), keys));
         continue;
       }
       try {
-        const bool literal = it.key() == "solver" || it.value().is_boolean();
+        const bool literal = spec->kind == ParamKind::String || spec->kind == ParamKind::Boolean ||
+                             spec->kind == ParamKind::Strings;
         resolved[it.key()] = literal ? it.value() : params.resolve(it.value());
       } catch (const Error& e) {
         problem("/simulation/" + token(it.key()), e.detail(), e.hint());

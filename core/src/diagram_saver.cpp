@@ -30,7 +30,6 @@ Json diagram_to_json(const Diagram& d, const SimOptions* options, const std::str
   out["connections"] = std::move(cs);
   if (options) {
     out["simulation"] = sim_options_to_json(*options);
-    if (!options->log.empty()) out["log"] = options->log;
   }
   return out;
 }

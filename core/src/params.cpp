@@ -21,6 +21,8 @@ const char* to_string(ParamKind kind) {
       return "vector";
     case ParamKind::Matrix:
       return "matrix";
+    case ParamKind::Strings:
+      return "strings";
   }
   return "?";
 }
@@ -84,6 +86,11 @@ ParamCheck range(double lo, double hi) {
   c.hi = hi;
   return c;
 }
+ParamCheck open_interval(double lo, double hi) {
+  ParamCheck c = range(lo, hi);
+  c.lo_open = c.hi_open = true;
+  return c;
+}
 ParamCheck extended() {
   ParamCheck c;
   c.allow_infinite = true;
@@ -115,14 +122,26 @@ double to_number(const std::string& name, const Json& v, const ParamCheck& c) {
   return x;
 }
 
-int to_integer(const std::string& name, const Json& v, const ParamCheck& c) {
+namespace {
+// A whole number of magnitude at most `limit`, in range `c`.
+double whole_number(const std::string& name, const Json& v, const ParamCheck& c, double limit,
+                    const char* what) {
   if (!v.is_number() || v.is_boolean())
     throw ParamError(name, "expected an integer, got " + json_kind(v));
   const double x = v.get<double>();
-  if (!std::isfinite(x) || x != std::floor(x) || std::fabs(x) > 2147483647.0)
-    throw ParamError(name, "expected an integer, got " + num(x));
+  if (!std::isfinite(x) || x != std::floor(x) || std::fabs(x) > limit)
+    throw ParamError(name, std::string("expected ") + what + ", got " + num(x));
   check_range(name, x, c);
-  return static_cast<int>(x);
+  return x;
+}
+}  // namespace
+
+int to_integer(const std::string& name, const Json& v, const ParamCheck& c) {
+  return static_cast<int>(whole_number(name, v, c, 2147483647.0, "an integer"));
+}
+
+long to_count(const std::string& name, const Json& v, const ParamCheck& c) {
+  return static_cast<long>(whole_number(name, v, c, 1e15, "an integer of at most 1e15"));
 }
 
 bool to_boolean(const std::string& name, const Json& v) {
@@ -150,6 +169,15 @@ std::vector<double> to_vector(const std::string& name, const Json& v, const Para
   out.reserve(v.size());
   for (std::size_t i = 0; i < v.size(); ++i)
     out.push_back(to_number(name + "[" + std::to_string(i) + "]", v[i], c));
+  return out;
+}
+
+std::vector<std::string> to_strings(const std::string& name, const Json& v) {
+  if (!v.is_array()) throw ParamError(name, "expected an array of strings, got " + json_kind(v));
+  std::vector<std::string> out;
+  out.reserve(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i)
+    out.push_back(to_string(name + "[" + std::to_string(i) + "]", v[i], {}));
   return out;
 }
 

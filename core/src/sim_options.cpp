@@ -1,126 +1,113 @@
-// Simulation settings as JSON ("simulation" in a diagram file, Python keyword arguments, the
-// CLI): one parser, so every front end accepts and rejects the same values.
-#include <algorithm>
-#include <cmath>
+// The simulation settings' table and everything derived from it: parsing, checking, saving
+// (the loader, the saver, describe and the Python module use these, never a list of their own).
+#include "blocksim/sim_options.hpp"
 
-#include "blocksim/diagram_file.hpp"
-#include "suggest.hpp"
+#include <cmath>
 
 namespace blocksim {
 
-Json sim_options_to_json(const SimOptions& o) {
-  Json s = Json::object();
-  s["t_start"] = o.t_start;
-  s["t_end"] = o.t_end;
-  s["solver"] = o.method == Method::Bdf ? "bdf" : "adams";
-  s["rtol"] = o.rtol;
-  s["atol"] = o.atol;
-  if (o.max_step > 0) s["max_step"] = o.max_step;
-  if (o.initial_step > 0) s["initial_step"] = o.initial_step;
-  s["max_steps"] = o.max_steps;
-  if (o.output_step > 0) s["output_step"] = o.output_step;
-  if (!o.output_times.empty()) s["output_times"] = o.output_times;
-  if (o.log_steps) s["log_steps"] = true;
-  if (o.log_events) s["log_events"] = true;
-  s["max_consecutive_events"] = o.max_consecutive_events;
-  if (o.max_samples != SimOptions{}.max_samples) s["max_samples"] = o.max_samples;
-  if (o.timeout > 0) s["timeout"] = o.timeout;
-  return s;
+const ParamTable<SimOptions>& sim_option_table() {
+  using S = SimOptions;
+  static const auto t =
+      ParamTable<S>()
+          .number("t_start", &S::t_start, "s", "start time")
+          .number("t_end", &S::t_end, "s", "final time; must be > t_start")
+          .choice("solver", &S::method,
+                  "bdf: BDF with Newton and dense LU (stiff); adams: Adams-Moulton (non-stiff)",
+                  {{"bdf", Method::Bdf}, {"adams", Method::Adams}})
+          .number("rtol", &S::rtol, "", "relative tolerance", check::open_interval(0, 1))
+          .number("atol", &S::atol, "",
+                  "absolute tolerance; 0 is a pure relative tolerance, which CVODE refuses once "
+                  "a state is exactly 0",
+                  check::nonnegative())
+          .number("max_step", &S::max_step, "s",
+                  "largest solver step; 0: unlimited (blocks may still limit it)",
+                  check::nonnegative())
+          .number("initial_step", &S::initial_step, "s", "first solver step; 0: chosen by CVODE",
+                  check::nonnegative())
+          .integer("max_steps", &S::max_steps, "", "internal solver steps in the whole run",
+                   check::at_least(1))
+          .number("output_step", &S::output_step, "s",
+                  "log every output_step from t_start (and at t_end); 0: no grid",
+                  check::nonnegative())
+          .vector("output_times", &S::output_times, "s",
+                  "log at these times (within [t_start, t_end]) instead of a grid")
+          .boolean("log_steps", &S::log_steps, "also log at every internal solver step")
+          .boolean("log_events", &S::log_events, "also log just before and after every event")
+          .strings("log", &S::log,
+                   "signals to log: \"block.port\" or \"block\" (all its outputs); empty: all")
+          .integer("max_consecutive_events", &S::max_consecutive_events, "",
+                   "chattering guard: this many events in a row, each less than min_event_gap "
+                   "after the previous, stop the run",
+                   check::at_least(1))
+          .number("min_event_gap", &S::min_event_gap, "",
+                  "events closer than this (relative to max(1, |t|)) count as consecutive for "
+                  "the chattering guard",
+                  check::nonnegative())
+          .integer("max_samples", &S::max_samples, "",
+                   "most rows a run logs (memory cap; the output grid is checked before the run)",
+                   check::at_least(1))
+          .number("timeout", &S::timeout, "s", "wall-clock budget; 0: none", check::nonnegative());
+  return t;
 }
 
-const std::vector<std::string>& sim_option_names() {
-  static const std::vector<std::string> names = {"t_start",
-                                                 "t_end",
-                                                 "solver",
-                                                 "rtol",
-                                                 "atol",
-                                                 "max_step",
-                                                 "initial_step",
-                                                 "max_steps",
-                                                 "output_step",
-                                                 "output_times",
-                                                 "log_steps",
-                                                 "log_events",
-                                                 "max_consecutive_events",
-                                                 "max_samples",
-                                                 "timeout",
-                                                 "log"};
-  return names;
+SimOptions sim_options_from_json(const Json& s, SimOptions o) {
+  if (!s.is_object()) throw ParamError("simulation", "settings must be an object");
+  try {
+    apply_params(sim_option_table().specs(), s, &o);
+  } catch (ParamError& e) {
+    e.add_context("simulation");  // the loader reports detail() at /simulation/<name> instead
+    throw;
+  }
+  return o;
 }
+
+Json sim_options_to_json(const SimOptions& o) { return sim_option_table().changed_to_json(o); }
 
 namespace {
 
-// A positive whole number that may exceed int (max_samples).
-long to_count(const std::string& name, const Json& v) {
-  if (!v.is_number() || v.is_boolean())
-    throw ParamError(name, "expected a positive integer, got " + std::string(v.type_name()));
-  const double x = v.get<double>();
-  if (!(x >= 1) || x != std::floor(x) || x > 1e15)
-    throw ParamError(name, "expected an integer in [1, 1e15], got " + v.dump());
-  return static_cast<long>(x);
+std::string fmt_count(double n) {  // exact below a million, else three digits (1e13 samples)
+  return n < 1e6 ? std::to_string(static_cast<long>(n)) : format_number(n, 3);
 }
 
-void apply(const std::string& k, const Json& v, SimOptions& o) {
-  auto number = [&] { return param_value::to_number(k, v, {}); };
-  if (k == "t_start")
-    o.t_start = number();
-  else if (k == "t_end")
-    o.t_end = number();
-  else if (k == "rtol")
-    o.rtol = number();
-  else if (k == "atol")
-    o.atol = number();
-  else if (k == "max_step")
-    o.max_step = number();
-  else if (k == "initial_step")
-    o.initial_step = number();
-  else if (k == "output_step")
-    o.output_step = number();
-  else if (k == "timeout")
-    o.timeout = param_value::to_number(k, v, check::nonnegative());
-  else if (k == "max_steps")
-    o.max_steps = param_value::to_integer(k, v, check::at_least(1));
-  else if (k == "max_consecutive_events")
-    o.max_consecutive_events = param_value::to_integer(k, v, check::at_least(1));
-  else if (k == "max_samples")
-    o.max_samples = to_count(k, v);
-  else if (k == "output_times")
-    o.output_times = param_value::to_vector(k, v, {});
-  else if (k == "log_steps")
-    o.log_steps = param_value::to_boolean(k, v);
-  else if (k == "log_events")
-    o.log_events = param_value::to_boolean(k, v);
-  else if (k == "solver") {
-    const std::string m = param_value::to_string(k, v, check::one_of({"bdf", "adams"}));
-    o.method = m == "bdf" ? Method::Bdf : Method::Adams;
-  } else if (k == "log") {
-    if (!v.is_array()) throw ParamError(k, "must be an array of \"block.port\" names");
-    o.log.clear();
-    for (const auto& x : v) o.log.push_back(param_value::to_string(k, x, {}));
-  }
+[[noreturn]] void fail(const std::string& name, const std::string& what, const std::string& hint) {
+  ParamError e(name, what, hint);
+  e.add_context("simulation");
+  throw e;
 }
 
 }  // namespace
 
-SimOptions sim_options_from_json(const Json& s, SimOptions o) {
-  if (!s.is_object()) throw ParamError("simulation", "settings must be an object");
-  const auto& names = sim_option_names();
-  for (auto it = s.begin(); it != s.end(); ++it) {
-    const std::string& k = it.key();
-    const Json& v = it.value();
-    if (std::find(names.begin(), names.end(), k) == names.end()) {
-      ParamError e(k, "unknown setting", suggestion_hint(k, names));
-      e.add_context("simulation");
-      throw e;
-    }
-    try {
-      apply(k, v, o);
-    } catch (ParamError& e) {
-      e.add_context("simulation");  // the loader reports detail() at /simulation/<k> instead
-      throw;
-    }
+void check_sim_options(const SimOptions& o) {
+  try {
+    sim_option_table().check(o);
+  } catch (ParamError& e) {
+    e.add_context("simulation");
+    throw;
   }
-  return o;
+  if (!(o.t_end > o.t_start))
+    fail("t_end",
+         "must be > t_start = " + format_number(o.t_start) + ", got " + format_number(o.t_end), "");
+  const double n = output_sample_count(o), cap = static_cast<double>(o.max_samples);
+  if (n <= cap) return;
+  if (o.output_times.empty())
+    fail("output_step",
+         format_number(o.output_step) + " over [" + format_number(o.t_start) + ", " +
+             format_number(o.t_end) + "] gives " + fmt_count(n) +
+             " samples, more than max_samples = " + fmt_count(cap),
+         "raise max_samples or output_step");
+  fail("output_times", fmt_count(n) + " times, more than max_samples = " + fmt_count(cap),
+       "raise max_samples or give fewer times");
+}
+
+double output_sample_count(const SimOptions& o) {
+  if (!o.output_times.empty()) return static_cast<double>(o.output_times.size());
+  if (!(o.output_step > 0)) return 0.0;
+  // The grid of the output logger, counted in double: k = 0..n, plus t_end when it is not on it.
+  const double n = std::floor((o.t_end - o.t_start) / o.output_step * (1 + 1e-12));
+  if (!(n < 1e15)) return n + 1;  // also inf and NaN
+  const double last = o.t_start + n * o.output_step;
+  return n + 1 + (o.t_end - last > 1e-9 * o.output_step ? 1 : 0);
 }
 
 }  // namespace blocksim

@@ -832,60 +832,6 @@ Result Run::run() {
 
 }  // namespace
 
-void check_sim_options(const SimOptions& o) {
-  auto need = [](bool ok, const char* name, const std::string& what, double got,
-                 const std::string& hint = "") {
-    if (ok) return;
-    ParamError e(name, what + ", got " + fmt_num(got), hint);
-    e.add_context("simulation");
-    throw e;
-  };
-  need(std::isfinite(o.t_start), "t_start", "must be finite", o.t_start);
-  need(std::isfinite(o.t_end) && o.t_end > o.t_start, "t_end",
-       "must be finite and > t_start = " + fmt_num(o.t_start), o.t_end);
-  need(o.rtol > 0 && o.rtol < 1, "rtol", "must be in (0, 1)", o.rtol);
-  need(o.atol >= 0 && std::isfinite(o.atol), "atol", "must be finite and >= 0", o.atol);
-  need(o.max_step >= 0 && std::isfinite(o.max_step), "max_step",
-       "must be finite and >= 0 (0: unlimited)", o.max_step);
-  need(o.initial_step >= 0 && std::isfinite(o.initial_step), "initial_step",
-       "must be finite and >= 0 (0: chosen by the solver)", o.initial_step);
-  need(o.max_steps > 0, "max_steps", "must be > 0", static_cast<double>(o.max_steps));
-  need(o.output_step >= 0 && std::isfinite(o.output_step), "output_step",
-       "must be finite and > 0 (0 or absent: no output grid)", o.output_step);
-  for (double t : o.output_times) need(std::isfinite(t), "output_times", "must be finite", t);
-  need(o.max_consecutive_events > 0, "max_consecutive_events", "must be > 0",
-       o.max_consecutive_events);
-  need(o.min_event_gap >= 0 && std::isfinite(o.min_event_gap), "min_event_gap",
-       "must be finite and >= 0", o.min_event_gap);
-  need(o.max_samples > 0, "max_samples", "must be > 0", static_cast<double>(o.max_samples));
-  need(o.timeout >= 0 && std::isfinite(o.timeout), "timeout",
-       "must be finite and >= 0 (seconds of wall time; 0: none)", o.timeout);
-  const double n = output_sample_count(o), cap = static_cast<double>(o.max_samples);
-  if (n <= cap) return;
-  ParamError e =
-      o.output_times.empty()
-          ? ParamError("output_step",
-                       fmt_num(o.output_step) + " over [" + fmt_num(o.t_start) + ", " +
-                           fmt_num(o.t_end) + "] gives " + fmt_count(n) +
-                           " samples, more than max_samples = " + fmt_count(cap),
-                       "raise max_samples or output_step")
-          : ParamError("output_times",
-                       fmt_count(n) + " times, more than max_samples = " + fmt_count(cap),
-                       "raise max_samples or give fewer times");
-  e.add_context("simulation");
-  throw e;
-}
-
-double output_sample_count(const SimOptions& o) {
-  if (!o.output_times.empty()) return static_cast<double>(o.output_times.size());
-  if (!(o.output_step > 0)) return 0.0;
-  // The grid of setup_output_grid(), counted in double: k = 0..n, plus t_end when it is not on it.
-  const double n = std::floor((o.t_end - o.t_start) / o.output_step * (1 + 1e-12));
-  if (!(n < 1e15)) return n + 1;  // also inf and NaN
-  const double last = o.t_start + n * o.output_step;
-  return n + 1 + (o.t_end - last > 1e-9 * o.output_step ? 1 : 0);
-}
-
 Result simulate(const Model& model, const SimOptions& options) {
   check_sim_options(options);
   std::unique_ptr<Run> run;

@@ -74,8 +74,9 @@ def stepinfo(diagram: Diagram | Mapping | str | os.PathLike, signal: str, final:
     conns.append([signal, f"{name}.u"])
     if derivative:
         conns.append([derivative, f"{name}.u_dot"])
-    if doc.get("log"):
-        doc["log"] = list(doc["log"]) + [signal, name]
+    for where in (doc, doc.get("simulation", {})):
+        if where.get("log"):
+            where["log"] = list(where["log"]) + [signal, name]
     r = load(doc, base_dir=base_dir).simulate(**simulate_options)
     out: dict[str, Any] = {k: float(r[f"{name}.{k}"][-1]) for k in STEPINFO_OUTPUTS}
     size = abs(final - initial)

@@ -77,15 +77,16 @@ class Diagram:
                  params: Mapping[str, Any] | None = None, **options) -> "_core.Result":
         """Simulate and return a Result.
 
-        Options: t_start, t_end, dt (output step), output_times, rtol, atol, solver ("bdf" or
-        "adams"), max_step, initial_step, max_steps, log (list of "block.port"), log_steps,
-        log_events, max_consecutive_events, max_samples (most logged rows, default 1e7),
-        timeout (wall-clock seconds, 0: none). ``params`` overrides diagram parameters ("Kp")
-        or block parameters ("pid.kp") for this run.
+        ``t_end`` and ``dt`` (the output step, also ``dt=`` by keyword) are shortcuts; every
+        other keyword is a simulation setting, listed below from the engine's table (the same
+        settings as the "simulation" object of a diagram file). ``params`` overrides diagram
+        parameters ("Kp") or block parameters ("pid.kp") for this run.
 
         Raises ParamError (a ValueError) for a bad setting, SolverError (with ``.result``, the
         partial result) when the run fails or its timeout is spent, and Interrupted (a
         KeyboardInterrupt, with ``.result``) on Ctrl-C. Releases the GIL while it runs.
+
+        Settings:
         """
         opts = dict(self.options)
         if t_end is not None:
@@ -166,3 +167,8 @@ def load(source: str | os.PathLike | Mapping, overrides: Mapping[str, Any] | Non
     d.metadata = info["metadata"]
     d._source = (kind, payload, base_dir)
     return d
+
+
+# The settings in simulate()'s docstring come from the engine's table, like the file format's.
+Diagram.simulate.__doc__ += "\n".join(
+    "        " + line for line in _core.simulation_settings().splitlines()[1:])

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "bindings.hpp"
+#include "blocksim/describe.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
 #include "blocksim/model.hpp"
@@ -16,11 +17,8 @@
 namespace blocksim::python {
 namespace {
 
-Json options_json(const SimOptions& o) {
-  Json j = sim_options_to_json(o);
-  j["log"] = o.log;
-  return j;
-}
+// Every setting (Python's Diagram.options shows them all, not only those that differ).
+Json options_json(const SimOptions& o) { return sim_option_table().to_json(o); }
 
 std::vector<Override> overrides_from(const py::dict& d) {
   std::vector<Override> out;
@@ -211,6 +209,9 @@ void bind_diagram(py::module_& m) {
       py::arg("doc"), py::arg("origin") = "<dict>", py::arg("base_dir") = ".",
       py::arg("overrides") = py::dict(), py::arg("allow_plugins") = false);
   m.def("default_options", [] { return from_json(options_json(SimOptions{})); });
+  m.def(
+      "simulation_settings", [] { return describe_sim_options_text(); },
+      "the simulation settings (name, kind, default, range, meaning), from the engine's table");
   m.def(
       "time_cpp_run",
       [](const Model& model, py::dict options, int repetitions) {

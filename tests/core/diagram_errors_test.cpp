@@ -135,8 +135,7 @@ TEST(SimOptionsErrors, BadOptionsAreParamErrors) {
   d.add("Constant", "c");
   SimOptions opt;
   opt.t_end = -1;
-  EXPECT_THROW_MSG(simulate(d, opt), ParamError,
-                   "parameter \"t_end\": must be finite and > t_start");
+  EXPECT_THROW_MSG(simulate(d, opt), ParamError, "parameter \"t_end\": must be > t_start");
   opt = SimOptions{};
   opt.rtol = 0;
   EXPECT_THROW_MSG(simulate(d, opt), ParamError, "parameter \"rtol\"");

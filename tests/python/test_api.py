@@ -72,7 +72,7 @@ def test_errors_map_to_python_exceptions_with_the_cli_messages():
     d.add("Gain", "g")
     with pytest.raises(blocksim.DiagramError, match="input g.u is not connected"):
         d.simulate(1.0)
-    with pytest.raises(blocksim.ParamError, match='parameter "t_end": must be finite and > t_start'):
+    with pytest.raises(blocksim.ParamError, match='parameter "t_end": must be > t_start'):
         dc_motor().simulate(-1.0)
     with pytest.raises(TypeError, match="cannot use a value of type object"):
         d.add("Gain", "h", k=object())
@@ -240,3 +240,14 @@ def test_solver_choice_and_stats():
     assert np.max(np.abs(adams["motor.y"] - bdf["motor.y"])) < 1e-4
     with pytest.raises(blocksim.ParamError, match="must be one of bdf, adams"):
         dc_motor().simulate(0.05, solver="rk45")
+
+
+def test_every_setting_of_the_table_is_a_keyword_and_checked_alike():
+    d = blocksim.Diagram()
+    d.add("Constant", "c")
+    r = d.simulate(1, dt=0.5, min_event_gap=1e-12, log=["c.y"])
+    assert list(r.keys()) == ["c.y"] and len(r) == 3
+    with pytest.raises(blocksim.ParamError, match='"output_step": must be >= 0, got -0.5'):
+        d.simulate(1, dt=-0.5)  # the CLI's --sim output_step=-0.5 gives the same message
+    with pytest.raises(blocksim.ParamError, match='did you mean "min_event_gap"'):
+        d.simulate(1, min_event_gaps=1e-12)

@@ -56,6 +56,34 @@ def test_committed_docs_are_not_stale(cli):
         "build/core/blocksim describe --json-schema > docs/diagram.schema.json")
 
 
+def test_simulation_settings_docs_match_the_table(cli):
+    md = run(cli, "describe", "--simulation", "--markdown").stdout
+    doc = (ROOT / "docs" / "diagram-format.md").read_text()
+    begin = doc.index("-->\n", doc.index("<!-- simulation-settings:begin")) + 4
+    end = doc.index("<!-- simulation-settings:end -->")
+    assert doc[begin:end] == md, (
+        "the settings table of docs/diagram-format.md is stale: paste "
+        "build/core/blocksim describe --simulation --markdown between its markers")
+    names = [line.split("`")[1] for line in md.splitlines()[2:]]
+    assert "min_event_gap" in names and "log" in names
+    import blocksim
+    for name in names:  # Python's docstring lists the same settings
+        assert f"  {name} (" in blocksim.Diagram.simulate.__doc__, name
+
+
+def test_sim_settings_from_the_command_line(cli, tmp_path):
+    out = tmp_path / "r.csv"
+    r = run(cli, "run", str(ROOT / "diagrams" / "dc_motor_pi.json"), "--sim", "output_step=0.1",
+            "--sim", "solver=adams", "--sim", "min_event_gap=1e-12", "--out", str(out), "-q")
+    assert r.returncode == 0, r.stderr
+    assert len(out.read_text().splitlines()) == 1 + 6  # header, t = 0, 0.1, ..., 0.5
+    bad = run(cli, "run", str(ROOT / "diagrams" / "dc_motor_pi.json"), "--sim", "output_step=-1")
+    assert bad.returncode == 2
+    assert 'parameter "output_step": must be >= 0, got -1' in bad.stderr
+    bad = run(cli, "run", str(ROOT / "diagrams" / "dc_motor_pi.json"), "--t-end", "-1")
+    assert bad.returncode == 2 and "must be > t_start" in bad.stderr
+
+
 def test_run_writes_csv_and_overrides_apply(cli, tmp_path):
     out = tmp_path / "dc.csv"
     r = run(cli, "run", str(ROOT / "diagrams" / "dc_motor_pi.json"), "--out", str(out),

@@ -154,7 +154,7 @@ def test_timeout_from_python_is_a_solver_error_with_partial_result():
 def test_timeout_round_trips_through_saved_diagrams(tmp_path):
     d = blocksim.load(LONG_RUN)
     assert d.options["timeout"] == 60
-    assert "timeout" not in blocksim._core.default_options()
+    assert blocksim._core.default_options()["timeout"] == 0  # every setting, 0: none
     d.options["timeout"] = 0.2
     d.save(tmp_path / "saved.json")
     saved = json.loads((tmp_path / "saved.json").read_text())
@@ -220,15 +220,15 @@ BAD_SETTINGS = [
     ({"rtol": 1}, "rtol", "must be in (0, 1), got 1"),
     ({"rtol": 2}, "rtol", "must be in (0, 1), got 2"),
     ({"rtol": -1e-6}, "rtol", "got -1e-6"),
-    ({"atol": -1}, "atol", "must be finite and >= 0, got -1"),
-    ({"t_end": 0}, "t_end", "must be finite and > t_start = 0, got 0"),
+    ({"atol": -1}, "atol", "must be >= 0, got -1"),
+    ({"t_end": 0}, "t_end", "must be > t_start = 0, got 0"),
     ({"t_end": -1}, "t_end", "> t_start"),
     ({"t_start": 20, "t_end": 10}, "t_end", "> t_start = 20, got 10"),
     ({"max_step": -1}, "max_step", "got -1"),
     ({"initial_step": -0.5}, "initial_step", "got -0.5"),
     ({"max_steps": 0}, "max_steps", ""),
     ({"max_steps": 1.5}, "max_steps", "expected an integer"),
-    ({"max_steps": 1e10}, "max_steps", "expected an integer"),
+    ({"max_steps": 1e16}, "max_steps", "expected an integer of at most 1e15"),
     ({"output_step": -0.1}, "output_step", "got -0.1"),
     ({"output_step": 1e-12}, "output_step",
      "1e-12 over [0, 10] gives 1e13 samples, more than max_samples = 1e7"),

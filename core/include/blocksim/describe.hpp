@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "blocksim/registry.hpp"
 
@@ -12,5 +13,15 @@ std::string describe_text(const Registry& registry, const std::string& type);  /
 std::string describe_list(const Registry& registry);
 std::string describe_markdown(const Registry& registry);
 Json diagram_json_schema(const Registry& registry);
+
+// A Markdown table of a parameter table's rows (| name | kind | default | unit | allowed |
+// description |), `defaults` holding each row's default value; blocks, simulation settings and
+// the design tools' options are documented with it.
+std::string param_table_markdown(const std::vector<ParamSpec>& specs, const Json& defaults,
+                                 const std::string& first_column);
+// The simulation settings (sim_option_table()): as a Markdown table (docs/diagram-format.md
+// holds a copy, checked by a test) and as text (`blocksim describe --simulation`).
+std::string describe_sim_options_markdown();
+std::string describe_sim_options_text();
 
 }  // namespace blocksim

@@ -78,12 +78,6 @@ Json diagram_to_json(const Diagram& diagram, const SimOptions* options = nullptr
 void save_diagram_file(const std::string& path, const Diagram& diagram,
                        const SimOptions* options = nullptr, const std::string& description = "");
 
-Json sim_options_to_json(const SimOptions& options);
-// Applies settings {"t_end": 1, "solver": "bdf", "output_step": 0.01, "log": [...], ...} to
-// `base`; throws ParamError naming the setting.
-SimOptions sim_options_from_json(const Json& settings, SimOptions base = {});
-const std::vector<std::string>& sim_option_names();
-
 // Graphviz DOT of a diagram (blocks as records with their ports, subsystems as clusters).
 std::string diagram_to_dot(const Diagram& diagram);
 

@@ -1,0 +1,68 @@
+// Simulation settings: the "simulation" object of a diagram file, Python's simulate(**settings),
+// the CLI's --sim NAME=VALUE and C++'s SimOptions are all read, checked, saved and documented
+// through one table, sim_option_table(). Adding a setting is one field here plus one row there.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "blocksim/params.hpp"
+
+namespace blocksim {
+
+enum class Method { Bdf, Adams };
+
+struct SimOptions {
+  double t_start = 0.0;
+  double t_end = 10.0;
+  Method method = Method::Bdf;  // BDF + Newton + dense LU (stiff), or Adams-Moulton
+  double rtol = 1e-6;
+  double atol = 1e-8;
+  double max_step = 0.0;      // 0: unlimited (blocks may still limit it)
+  double initial_step = 0.0;  // 0: chosen by CVODE
+  long max_steps = 5000000;   // internal steps in the whole run
+  // Logging: output_times if given, else every output_step, else at every internal step.
+  double output_step = 0.0;
+  std::vector<double> output_times;
+  bool log_steps = false;        // also log at every internal step
+  bool log_events = false;       // also log just before and after every event
+  std::vector<std::string> log;  // "block.port" or "block" (all its outputs); empty: everything
+  // Chattering guard: this many events in a row, each less than min_event_gap (relative to
+  // max(1,|t|)) after the previous, stop the run.
+  int max_consecutive_events = 1000;
+  double min_event_gap = 1e-10;
+  // Most rows a run logs: the output grid is checked against it before the run, every-step and
+  // event logging stop the run (SolverError, partial result kept) when they reach it.
+  long max_samples = 10000000;
+  // Wall-clock budget in seconds (0: none). When spent, the run stops with a SolverError.
+  double timeout = 0.0;
+
+  // Not settings (no table rows): hooks for front ends.
+  // Polled on the thread that runs simulate() about every millisecond of wall time, also from
+  // inside long solver calls (from the right-hand side); returning true stops the run, which
+  // then throws Interrupted with the partial result. Keep it cheap (e.g. read an atomic flag).
+  std::function<bool()> interrupt;
+  // Called after every solver return with the current time (e.g. for a progress bar).
+  std::function<void(double)> progress;
+};
+
+// The settings' table: name, kind, unit, meaning and accepted range of each.
+const ParamTable<SimOptions>& sim_option_table();
+
+// Applies settings {"t_end": 1, "solver": "bdf", "output_step": 0.01, "log": [...], ...} to
+// `base`; throws ParamError naming the setting (unknown ones with a "did you mean").
+SimOptions sim_options_from_json(const Json& settings, SimOptions base = {});
+// The settings that differ from the defaults (what a saved diagram file needs).
+Json sim_options_to_json(const SimOptions& options);
+
+// Checks every setting (each against its table row, then t_end > t_start and the number of
+// output samples against max_samples). Throws ParamError whose param() is the setting's name.
+// simulate() calls it; so may front ends, earlier.
+void check_sim_options(const SimOptions& options);
+
+// Rows the output grid will have (output_times in [t_start, t_end], or every output_step), as a
+// double so that absurd settings do not overflow; 0 when neither is given (every-step logging).
+double output_sample_count(const SimOptions& options);
+
+}  // namespace blocksim
