@@ -42,6 +42,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(blocks)
+add_subdirectory(design)
 add_subdirectory(examples)
 if(BLOCKSIM_BUILD_PYTHON)
   add_subdirectory(python)

@@ -17,7 +17,6 @@ add_library(blocksim SHARED
   src/sim_options.cpp
   src/diagram_saver.cpp
   src/describe.cpp
-  src/control_design.cpp
   src/plugin.cpp
 )
 add_library(blocksim::blocksim ALIAS blocksim)

@@ -18,12 +18,12 @@
 #include <fstream>
 #include <iostream>
 
-#include "blocksim/control_design.hpp"
 #include "blocksim/describe.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
 #include "blocksim/plugin.hpp"
 #include "blocksim/simulator.hpp"
+#include "design_commands.hpp"  // design/cli: stepinfo, identify, deovershoot
 
 namespace {
 
@@ -108,158 +108,6 @@ int run(const std::string& file, const std::vector<std::string>& sets, double t_
   }
 }
 
-// --- Control-design commands (core/include/blocksim/control_design.hpp) ---
-
-struct StepArgs {
-  std::string file, signal, derivative;
-  std::vector<std::string> sets;
-  double final_value = 0, initial_value = 0, t_step = 0, dead_time = 0;
-  bool has_t_step = false, fit_delay = false, json = false;
-};
-
-void add_step_options(CLI::App* cmd, StepArgs& a) {
-  cmd->add_option("file", a.file, "diagram (.json)")->required();
-  cmd->add_option("--signal", a.signal, "the response (\"block.port\")")->required();
-  cmd->add_option("--final", a.final_value, "the value the response should reach")->required();
-  cmd->add_option("--initial", a.initial_value, "the value before the step (default 0)");
-  cmd->add_option("--t-step", a.t_step,
-                  "time of the step (default: the time of the diagram's only Step block, else 0)");
-  cmd->add_option("--derivative", a.derivative, "a signal carrying d(signal)/dt: exact peaks");
-  cmd->add_option("--set", a.sets, "override: NAME=VALUE or BLOCK.PARAM=VALUE");
-  cmd->add_flag("--json", a.json, "print JSON");
-}
-
-// The loaded diagram and the metrics' spec; t_step from the only Step block unless given.
-StepSpec step_spec(StepArgs& a, const DiagramFile& f) {
-  StepSpec spec;
-  spec.final_value = a.final_value;
-  spec.initial_value = a.initial_value;
-  spec.derivative = a.derivative;
-  if (!a.has_t_step) {
-    const BlockEntry* step = nullptr;
-    int steps = 0;
-    for (const auto& e : f.diagram.entries())
-      if (e.type == "Step") step = (++steps == 1) ? &e : step;
-    if (steps == 1 && step->params.contains("time") && step->params["time"].is_number()) {
-      a.t_step = step->params["time"].get<double>();
-      if (!a.json)
-        std::printf("t_step = %g (the time of Step block \"%s\")\n", a.t_step, step->name.c_str());
-    }
-  }
-  spec.t_step = a.t_step;
-  return spec;
-}
-
-std::string fmt(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-
-void print_metrics(const char* title, const StepMetrics& m) {
-  std::printf("%s\n", title);
-  std::printf("  overshoot      %.6g %%  (peak %.10g at t_step + %.10g s)\n", 100 * m.overshoot,
-              m.peak, m.t_peak);
-  if (m.rise_time >= 0)
-    std::printf("  rise time      %.10g s\n", m.rise_time);
-  else
-    std::printf("  rise time      not reached\n");
-  std::printf("  settling 2 %%   %.10g s%s\n", m.settling_2, m.settled_2 ? "" : " (not settled)");
-  std::printf("  settling 5 %%   %.10g s%s\n", m.settling_5, m.settled_5 ? "" : " (not settled)");
-  std::printf("  undershoot     %.6g %%\n", 100 * m.undershoot);
-  std::printf("  steady error   %.6g (at t = %g)\n", m.steady_error, m.t_end);
-}
-
-int stepinfo_cmd(StepArgs& a) {
-  const DiagramFile f = load_diagram_file(a.file, parse_overrides(a.sets));
-  const StepSpec spec = step_spec(a, f);
-  try {
-    const StepMetrics m = measure_step(f, a.signal, spec);
-    if (a.json)
-      std::cout << to_json(m).dump(2) << "\n";
-    else
-      print_metrics((a.signal + ": step " + fmt(spec.initial_value) + " -> " +
-                     fmt(spec.final_value) + " at t = " + fmt(spec.t_step))
-                        .c_str(),
-                    m);
-    return kOk;
-  } catch (const SolverError& e) {
-    std::fprintf(stderr, "simulation failed: %s\n", e.what());
-    return kSimulationFailed;
-  }
-}
-
-int identify_cmd(StepArgs& a) {
-  const DiagramFile f = load_diagram_file(a.file, parse_overrides(a.sets));
-  const StepSpec spec = step_spec(a, f);
-  try {
-    Result r;
-    const StepMetrics m = measure_step(f, a.signal, spec, &r);
-    const SecondOrderModel eq3 = identify_from_overshoot(m.overshoot, m.t_peak, a.dead_time);
-    const SecondOrderFit fit = fit_second_order(r.t, r.column(a.signal), spec.final_value,
-                                                spec.t_step, a.fit_delay, spec.initial_value);
-    if (a.json) {
-      std::cout
-          << Json({{"metrics", to_json(m)}, {"eq3", to_json(eq3)}, {"fit", to_json(fit)}}).dump(2)
-          << "\n";
-      return kOk;
-    }
-    std::printf("%s: overshoot %.6g %%, peak time %.10g s (after the step)\n", a.signal.c_str(),
-                100 * m.overshoot, m.t_peak);
-    std::printf("eq. (3):        zeta = %.8g, w_n = %.8g rad/s, t_d = %g s\n", eq3.zeta, eq3.w_n,
-                eq3.t_d);
-    std::printf(
-        "least squares:  zeta = %.8g, w_n = %.8g rad/s, t_d = %.6g s  (RMS residual "
-        "%.3g over %d samples, %d iterations%s)\n",
-        fit.model.zeta, fit.model.w_n, fit.model.t_d, fit.rms, fit.samples, fit.iterations,
-        fit.converged ? "" : ", NOT converged");
-    return kOk;
-  } catch (const SolverError& e) {
-    std::fprintf(stderr, "simulation failed: %s\n", e.what());
-    return kSimulationFailed;
-  }
-}
-
-struct DeovershootArgs {
-  std::string file, reference, output, out;
-  std::vector<std::string> sets;
-  DeovershootOptions options;
-  double boundary = -1;
-  bool json = false;
-};
-
-int deovershoot_cmd(DeovershootArgs& a) {
-  const DiagramFile f = load_diagram_file(a.file, parse_overrides(a.sets));
-  if (a.boundary >= 0) a.options.boundary = a.boundary;
-  try {
-    DeovershootReport rep;
-    const Json doc = deovershoot(f, a.reference, a.output, a.options, &rep);
-    std::ofstream os(a.out);
-    if (!os || !(os << doc.dump(2) << "\n"))
-      throw Error(a.out + ": cannot write", "check that the folder exists");
-    if (a.json) {
-      std::cout << to_json(rep).dump(2) << "\n";
-      return kOk;
-    }
-    std::printf("%s: %s -> [%s] -> %s, step %g -> %g at t = %g\n", a.file.c_str(),
-                rep.reference.c_str(), rep.smc_block.c_str(), rep.loop_input.c_str(),
-                rep.step_initial, rep.step_final, rep.t_step);
-    std::printf("identified (eq. 3): zeta = %.6g, w_n = %.6g rad/s", rep.model.zeta, rep.model.w_n);
-    if (rep.fit)
-      std::printf("; least squares: zeta = %.6g, w_n = %.6g rad/s (RMS %.3g)", rep.fit->model.zeta,
-                  rep.fit->model.w_n, rep.fit->rms);
-    std::printf("\nSMC: lambda = %.6g 1/s, rho = %.6g, boundary = %.6g, tau = %.3g s\n",
-                rep.design.lambda, rep.design.rho, rep.design.boundary, rep.design.tau);
-    print_metrics("PID alone:", rep.before);
-    print_metrics("SMC-PID:", rep.after);
-    std::printf("wrote %s\n", a.out.c_str());
-    return kOk;
-  } catch (const SolverError& e) {
-    std::fprintf(stderr, "simulation failed: %s\n", e.what());
-    return kSimulationFailed;
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -299,31 +147,7 @@ int main(int argc, char** argv) {
   auto* graph_cmd = app.add_subcommand("graph", "print a diagram as Graphviz DOT");
   graph_cmd->add_option("file", file, "diagram (.json)")->required();
 
-  StepArgs step_args, identify_args;
-  auto* stepinfo = app.add_subcommand("stepinfo", "step-response metrics of a signal");
-  add_step_options(stepinfo, step_args);
-  auto* identify = app.add_subcommand("identify", "second-order model of a step response");
-  add_step_options(identify, identify_args);
-  identify->add_option("--dead-time", identify_args.dead_time, "dead time for eq. (3) [s]");
-  identify->add_flag("--fit-delay", identify_args.fit_delay, "fit the dead time too");
-  DeovershootArgs deo;
-  auto* deovershoot_sub =
-      app.add_subcommand("deovershoot", "cascade an SMC in front of a PID loop (no overshoot)");
-  deovershoot_sub->add_option("file", deo.file, "diagram (.json)")->required();
-  deovershoot_sub->add_option("--reference", deo.reference, "the loop's Step block")->required();
-  deovershoot_sub->add_option("--output", deo.output, "the loop's output signal")->required();
-  deovershoot_sub->add_option("--output-derivative", deo.options.output_derivative,
-                              "a signal carrying the output's derivative (else filtered)");
-  deovershoot_sub->add_option("--loop-input", deo.options.loop_input,
-                              "the loop's reference input (default: the one the Step drives)");
-  deovershoot_sub->add_option("--settling-ratio", deo.options.settling_ratio,
-                              "target settling time / the PID's (default 0.8)");
-  deovershoot_sub->add_option("--disturbance-fraction", deo.options.disturbance_fraction,
-                              "bound on the unknown input / the step (default 1; rho = 1.1 x)");
-  deovershoot_sub->add_option("--boundary", deo.boundary, "boundary layer width (default auto)");
-  deovershoot_sub->add_option("--out", deo.out, "the new diagram (.json)")->required();
-  deovershoot_sub->add_option("--set", deo.sets, "override: NAME=VALUE or BLOCK.PARAM=VALUE");
-  deovershoot_sub->add_flag("--json", deo.json, "print the report as JSON");
+  const auto run_design_command = add_design_commands(app);
 
   try {
     app.parse(argc, argv);
@@ -373,11 +197,7 @@ int main(int argc, char** argv) {
       std::cout << diagram_to_dot(load_diagram_file(file).diagram);
       return kOk;
     }
-    step_args.has_t_step = stepinfo->count("--t-step") > 0;
-    identify_args.has_t_step = identify->count("--t-step") > 0;
-    if (*stepinfo) return stepinfo_cmd(step_args);
-    if (*identify) return identify_cmd(identify_args);
-    if (*deovershoot_sub) return deovershoot_cmd(deo);
+    if (const int code = run_design_command(); code >= 0) return code;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kInvalidInput;

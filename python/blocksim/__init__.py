@@ -26,6 +26,6 @@ __version__ = "0.1.0"
 
 # Control-design tools (docs/design-tools.md).
 from .design import (deovershoot, design_delay_robust_smc, design_smc,  # noqa: E402
-                     fit_second_order, identify_from_overshoot, stepinfo)
+                     fit_second_order, identify, identify_from_overshoot, stepinfo)
 __all__ += ["deovershoot", "design_delay_robust_smc", "design_smc", "fit_second_order",
-            "identify_from_overshoot", "stepinfo"]
+            "identify", "identify_from_overshoot", "stepinfo"]

@@ -7,12 +7,14 @@ the cascade SMC-PID, and deovershoot (docs/design-tools.md).
     model = blocksim.identify_from_overshoot(m["overshoot"], m["t_peak"])
     new, report = blocksim.deovershoot(d, "ref", "plant.y")         # SMC cascaded in front
 
-The computations are the C++ core's (core/include/blocksim/control_design.hpp); this module
-adds the conveniences that take a Diagram, a dict or a path.
+The computations are the C++ design library's (design/include/blocksim/design/); this module
+adds the conveniences that take a Diagram, a dict or a path. The options of stepinfo, identify
+and deovershoot are the C++ options tables' (STEPINFO_OPTIONS, IDENTIFY_OPTIONS,
+DEOVERSHOOT_OPTIONS: name, kind, unit, doc, default); they work on any diagram, also one with
+C++ plugin blocks or Python blocks.
 """
 from __future__ import annotations
 
-import copy
 import json
 import os
 from typing import Any, Mapping
@@ -29,24 +31,25 @@ design_delay_robust_smc = _core.design_delay_robust_smc
 STEPINFO_OUTPUTS = ("overshoot", "peak", "t_peak", "rise_time", "settling_2", "settling_5",
                     "undershoot", "steady_error")
 
+#: The options tables (lists of {name, kind, unit, doc, required, default, flag}).
+STEPINFO_OPTIONS = _core.stepinfo_options()[0]
+IDENTIFY_OPTIONS = _core.identify_options()[0]
+DEOVERSHOOT_OPTIONS = _core.deovershoot_options()[0]
 
-def _as_doc(diagram: Diagram | Mapping | str | os.PathLike) -> tuple[dict, str]:
-    """(a JSON document of the diagram that may be changed, the folder its paths start from)."""
+
+def _as_diagram(diagram: Diagram | Mapping | str | os.PathLike) -> Diagram:
     if isinstance(diagram, Diagram):
-        return diagram.to_dict(), (diagram._source[2] if diagram._source else ".")
-    if isinstance(diagram, Mapping):
-        return copy.deepcopy(dict(diagram)), "."
-    path = os.fspath(diagram)
-    with open(path) as f:
-        return json.load(f), os.path.dirname(path) or "."
+        return diagram
+    return load(diagram)
 
 
-def _free_name(doc: dict, base: str) -> str:
-    names = {b.get("name") for b in doc.get("blocks", []) if isinstance(b, Mapping)}
-    name, k = base, 2
-    while name in names:
-        name, k = f"{base}_{k}", k + 1
-    return name
+def _split(options: dict, *tables: list) -> list[dict]:
+    """The entries of ``options`` named in each table, in order; what is left stays."""
+    out = []
+    for table in tables:
+        names = {o["name"] for o in table}
+        out.append({k: options.pop(k) for k in list(options) if k in names})
+    return out
 
 
 def stepinfo(diagram: Diagram | Mapping | str | os.PathLike, signal: str, final: float,
@@ -57,53 +60,66 @@ def stepinfo(diagram: Diagram | Mapping | str | os.PathLike, signal: str, final:
 
     A StepInfo block (see ``blocksim.describe("StepInfo")``) is added to a copy of the diagram
     on ``signal`` (and ``derivative``, a signal carrying d(signal)/dt, on its u_dot: then the
-    peak is located exactly as a zero of the derivative; otherwise it is the largest value at
-    the solver's accepted steps). The copy is simulated with ``simulate_options`` (as
-    ``Diagram.simulate``: t_end, dt, rtol, params, ...) and the block's outputs at the end are
-    returned: overshoot (a fraction), overshoot_percent, peak, t_peak, rise_time (-1: not
-    reached), settling_2, settling_5 (t_end - t_step when not settled), undershoot,
-    steady_error, settled_2, settled_5, final, initial, t_step, t_end. Times are from t_step.
+    peak is located as a zero of the derivative; otherwise the largest sample at the solver's
+    accepted steps is refined on the solver's dense output by a second run, to solver tolerance
+    too). The copy is simulated with ``simulate_options`` (as ``Diagram.simulate``: t_end, dt,
+    rtol, params, ...) and the block's outputs at the end are returned: overshoot (a fraction),
+    overshoot_percent, peak, t_peak, rise_time (-1: not reached), settling_2, settling_5
+    (t_end - t_step when not settled), undershoot, steady_error, settled_2, settled_5, final,
+    initial, t_step, t_end, runs (simulations it took). Times are from t_step. The options are
+    STEPINFO_OPTIONS (the C++ StepSpec table).
     """
-    doc, base_dir = _as_doc(diagram)
-    name = _free_name(doc, "stepinfo")
-    doc.setdefault("blocks", []).append({
-        "name": name, "type": "StepInfo",
-        "params": {"final": final, "initial": initial, "t_step": t_step, "band_2": band_2,
-                   "band_5": band_5, "rise_low": rise_low, "rise_high": rise_high}})
-    conns = doc.setdefault("connections", [])
-    conns.append([signal, f"{name}.u"])
-    if derivative:
-        conns.append([derivative, f"{name}.u_dot"])
-    if doc.get("log"):
-        doc["log"] = list(doc["log"]) + [signal, name]
-    r = load(doc, base_dir=base_dir).simulate(**simulate_options)
-    out: dict[str, Any] = {k: float(r[f"{name}.{k}"][-1]) for k in STEPINFO_OUTPUTS}
-    size = abs(final - initial)
-    out["overshoot_percent"] = 100.0 * out["overshoot"]
-    out["settled_2"] = abs(out["steady_error"]) <= band_2 * size
-    out["settled_5"] = abs(out["steady_error"]) <= band_5 * size
-    out.update(final=float(final), initial=float(initial), t_step=float(t_step),
-               t_end=float(r.t[-1]))
-    return out
+    spec = dict(final=final, t_step=t_step, derivative=derivative or "", initial=initial,
+                band_2=band_2, band_5=band_5, rise_low=rise_low, rise_high=rise_high)
+    spec.update(_split(simulate_options, STEPINFO_OPTIONS)[0])
+    core, opts = _as_diagram(diagram)._run_setup(**simulate_options)
+    return _core.measure_step(core, opts, signal, spec)
+
+
+def identify(diagram: Diagram | Mapping | str | os.PathLike, signal: str, final: float,
+             t_step: float = 0.0, derivative: str | None = None, *, dead_time: float = 0.0,
+             fit_delay: bool = False, **options: Any) -> dict:
+    """Second-order model of the step response of ``signal``, as ``blocksim identify`` prints it:
+    {"metrics": stepinfo's dict, "eq3": {zeta, w_n, t_d} by eq. (3), "fit": the least-squares
+    fit to the run's samples}. ``options``: stepinfo's (STEPINFO_OPTIONS), identify's
+    (IDENTIFY_OPTIONS) and the simulation settings of ``Diagram.simulate``.
+    """
+    spec, ident = _split(options, STEPINFO_OPTIONS, IDENTIFY_OPTIONS)
+    spec.update(final=final, t_step=t_step, derivative=derivative or "")
+    ident.update(dead_time=dead_time, fit_delay=fit_delay)
+    core, opts = _as_diagram(diagram)._run_setup(**options)
+    return _core.identify(core, opts, signal, spec, ident)
 
 
 def deovershoot(diagram: Diagram | Mapping | str | os.PathLike, reference: str, output: str,
-                out: str | os.PathLike | None = None, **options: Any) -> tuple[dict, dict]:
+                out: str | os.PathLike | None = None, **options: Any) -> tuple[Any, dict]:
     """Cascade a sliding-mode controller in front of a PID loop so that its step response does
     not overshoot (the paper's Remark 1).
 
     ``reference`` is the loop's Step block, ``output`` its output signal. Options (all
-    optional): output_derivative (a signal carrying the output's derivative), loop_input (the
-    loop's reference input, when the Step drives several), smc_name, dead_time,
-    settling_ratio (0.8), disturbance_fraction (1.0), boundary (None: automatic),
-    boundary_fraction (0.005), fit (True). Returns (the new diagram as a dict, the report:
-    before/after metrics, the identified model, the least-squares fit, the design). With
-    ``out`` the new diagram is also written there as JSON.
+    optional, DEOVERSHOOT_OPTIONS): output_derivative (a signal carrying the output's
+    derivative), loop_input (the loop's reference input, when the Step drives several),
+    smc_name, dead_time, settling_ratio (0.8), disturbance_fraction (1.0), boundary (None:
+    automatic), boundary_fraction (0.005), fit (True). Returns (the new diagram, the report:
+    before/after metrics, the identified model, the least-squares fit, the design). The new
+    diagram is a dict (JSON) that ``blocksim.load`` takes, or, when the diagram has Python
+    blocks (which JSON cannot hold), a ``blocksim.Diagram``. With ``out`` the new diagram is
+    also written there as JSON.
     """
-    doc, base_dir = _as_doc(diagram)
-    new_doc, report = _core.deovershoot(doc, reference, output, dict(options), base_dir)
+    d = _as_diagram(diagram)
+    info = {"description": d.description, "metadata": d.metadata, "plugins": d.plugins,
+            "parameters": d.parameters}
+    core, opts, new_info, report = _core.deovershoot(d._d, d.options, info, reference, output,
+                                                     dict(options))
+    new = Diagram(new_info["description"])
+    new._d, new.options, new.metadata = core, opts, new_info["metadata"]
+    new.plugins = list(new_info["plugins"])
+    new._python_blocks = dict(d._python_blocks)
+    if d._python_blocks and out is None:
+        return new, report
+    doc = _core.diagram_file_json(core, opts, new_info)  # DiagramError for Python blocks
     if out is not None:
         with open(out, "w") as f:
-            json.dump(new_doc, f, indent=2)
+            json.dump(doc, f, indent=2)
             f.write("\n")
-    return new_doc, report
+    return (new if d._python_blocks else doc), report

@@ -28,6 +28,7 @@ class Diagram:
         self.metadata: Any = None  # the file's free "metadata" (layout, figure panels, ...)
         self._source: tuple | None = None  # (kind, payload, base_dir) when loaded
         self._python_blocks: dict[str, Any] = {}
+        self.plugins: list[str] = []  # the plugin libraries the file listed (resolved paths)
 
     # --- building ---
     def add(self, type: str, name: str, **params) -> str:
@@ -87,6 +88,12 @@ class Diagram:
         partial result) when the run fails or its timeout is spent, and Interrupted (a
         KeyboardInterrupt, with ``.result``) on Ctrl-C. Releases the GIL while it runs.
         """
+        diagram, opts = self._run_setup(t_end, dt, params=params, **options)
+        return _core.simulate(diagram, opts)
+
+    def _run_setup(self, t_end: float | None = None, dt: float | None = None, *,
+                   params: Mapping[str, Any] | None = None, **options) -> tuple:
+        """(the core diagram, the settings dict) that ``simulate`` with these arguments runs."""
         opts = dict(self.options)
         if t_end is not None:
             opts["t_end"] = t_end
@@ -100,7 +107,7 @@ class Diagram:
         diagram = self._d
         if params:
             diagram = self._with_overrides(params)._d
-        return _core.simulate(diagram, opts)
+        return diagram, opts
 
     def compile(self) -> "_core.Model":
         """The compiled model, for repeated runs with ``blocksim._core.simulate_model``."""
@@ -164,5 +171,6 @@ def load(source: str | os.PathLike | Mapping, overrides: Mapping[str, Any] | Non
     d.options = options
     d.parameters = info["parameters"]
     d.metadata = info["metadata"]
+    d.plugins = list(info["plugins"])
     d._source = (kind, payload, base_dir)
     return d

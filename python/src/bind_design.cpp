@@ -1,11 +1,16 @@
-// Control-design tools (core/include/blocksim/control_design.hpp): second-order identification,
-// the SMC designs and deovershoot. Models, designs and reports travel as dicts (the JSON views
-// of the C++ structs); samples as NumPy arrays. The Python conveniences are in blocksim/design.py.
+// Control-design tools (design/include/blocksim/design/, the blocksim_design library): step
+// metrics, second-order identification, the SMC designs and deovershoot. Models, designs, metrics
+// and reports travel as dicts (the JSON views of the C++ structs), options as dicts parsed by the
+// options tables, samples as NumPy arrays. The Python conveniences are in blocksim/design.py.
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "blocksim/control_design.hpp"
+#include "blocksim/design/deovershoot.hpp"
+#include "blocksim/design/options.hpp"
+#include "blocksim/design/second_order.hpp"
+#include "blocksim/design/smc_design.hpp"
+#include "blocksim/design/step_metrics.hpp"
 
 namespace blocksim::python {
 namespace {
@@ -43,45 +48,50 @@ Interval interval_from(py::handle h, const char* name) {
   return {j[0].get<double>(), j[1].get<double>()};
 }
 
-DeovershootOptions options_from(const Json& o) {
-  DeovershootOptions out;
-  for (auto it = o.begin(); it != o.end(); ++it) {
-    const std::string& k = it.key();
-    const Json& v = it.value();
-    auto num = [&] {
-      if (!v.is_number()) throw ParamError(k, "must be a number");
-      return v.get<double>();
-    };
-    auto str = [&] {
-      if (!v.is_string()) throw ParamError(k, "must be a string (a signal or block name)");
-      return v.get<std::string>();
-    };
-    if (k == "output_derivative")
-      out.output_derivative = v.is_null() ? "" : str();
-    else if (k == "loop_input")
-      out.loop_input = v.is_null() ? "" : str();
-    else if (k == "smc_name")
-      out.smc_name = str();
-    else if (k == "dead_time")
-      out.dead_time = num();
-    else if (k == "settling_ratio")
-      out.settling_ratio = num();
-    else if (k == "disturbance_fraction")
-      out.disturbance_fraction = num();
-    else if (k == "boundary")
-      out.boundary = v.is_null() ? std::optional<double>() : std::optional<double>(num());
-    else if (k == "boundary_fraction")
-      out.boundary_fraction = num();
-    else if (k == "fit" && v.is_boolean())
-      out.fit = v.get<bool>();
-    else if (k == "fit")
-      throw ParamError(k, "must be True or False");
-    else
-      throw ParamError(k, "unknown deovershoot option",
-                       "options: output_derivative, loop_input, smc_name, dead_time, "
-                       "settling_ratio, disturbance_fraction, boundary, boundary_fraction, fit");
+// An options table as a list of dicts {name, kind, unit, doc, required, default, flag}, and as
+// the Markdown list of docs/design-tools.md.
+template <class P>
+py::tuple describe_options(const ParamTable<P>& table) {
+  const Json defaults = table.to_json(P{});
+  Json list = Json::array();
+  for (const auto& s : table.specs())
+    list.push_back({{"name", s.name},
+                    {"kind", to_string(s.kind)},
+                    {"unit", s.unit},
+                    {"doc", s.doc},
+                    {"required", s.required},
+                    {"default", defaults.at(s.name)},
+                    {"flag", option_flag(s, defaults)}});
+  return py::make_tuple(from_json(list), options_markdown(table.specs(), defaults));
+}
+
+// Keyword arguments through a table; None means "the default". `what`: "deovershoot option".
+template <class P>
+P parse_options(const ParamTable<P>& table, const py::dict& options, const std::string& what) {
+  Json j = to_json(options);
+  std::string names;
+  for (const auto& s : table.specs()) names += (names.empty() ? "" : ", ") + s.name;
+  for (auto it = j.begin(); it != j.end();) {
+    bool known = false;
+    for (const auto& s : table.specs()) known = known || s.name == it.key();
+    if (!known) throw ParamError(it.key(), "unknown " + what, "options: " + names);
+    it = it->is_null() ? j.erase(it) : std::next(it);
   }
-  return out;
+  return table.parse(j);
+}
+
+DiagramFile file_from(const Diagram& d, const py::dict& options, const py::dict& info) {
+  DiagramFile f;
+  f.diagram = d;
+  f.options = sim_options_from(options);
+  const Json i = to_json(info);
+  if (i.contains("description") && i["description"].is_string())
+    f.description = i["description"].get<std::string>();
+  if (i.contains("metadata")) f.metadata = i["metadata"];
+  if (i.contains("parameters") && i["parameters"].is_object()) f.parameters = i["parameters"];
+  if (i.contains("plugins") && i["plugins"].is_array())
+    for (const auto& p : i["plugins"]) f.plugins.push_back(p.get<std::string>());
+  return f;
 }
 
 }  // namespace
@@ -141,23 +151,67 @@ void bind_design(py::module_& m) {
       "DelayRobustSMC design (Section 2.3) from intervals (low, high) of w_n and zeta, or from a "
       "list of identified models: {params, w_n_nominal, zeta_nominal, beta, t_d}");
   m.def(
-      "deovershoot",
-      [](py::dict doc, const std::string& reference, const std::string& output, py::dict options,
-         const std::string& base_dir) {
-        const Json d = to_json(doc);
-        const DeovershootOptions o = options_from(to_json(options));
-        Json out;
-        DeovershootReport rep;
-        {
-          py::gil_scoped_release release;
-          const DiagramFile f = load_diagram_json(d, "<dict>", base_dir);
-          out = deovershoot(f, reference, output, o, &rep);
-        }
-        return py::make_tuple(from_json(out), from_json(to_json(rep)));
+      "measure_step",
+      [](const Diagram& d, py::dict options, const std::string& signal, py::dict spec) {
+        const StepSpec sp = parse_options(StepSpec::table(), spec, "stepinfo option");
+        StepMetrics out;
+        run_watched(sim_options_from(options),
+                    [&](const SimOptions& o) { out = measure_step(d, o, signal, sp); });
+        return from_json(to_json(out));
       },
-      py::arg("doc"), py::arg("reference"), py::arg("output"), py::arg("options") = py::dict(),
-      py::arg("base_dir") = ".",
-      "cascade an SMC in front of a PID loop: -> (new diagram dict, report dict)");
+      py::arg("diagram"), py::arg("options"), py::arg("signal"), py::arg("spec"),
+      "step metrics of a signal (design/include/blocksim/design/step_metrics.hpp): a dict");
+  m.def(
+      "identify",
+      [](const Diagram& d, py::dict options, const std::string& signal, py::dict spec,
+         py::dict identify_options) {
+        const StepSpec sp = parse_options(StepSpec::table(), spec, "stepinfo option");
+        const IdentifyOptions io =
+            parse_options(IdentifyOptions::table(), identify_options, "identify option");
+        Identification out;
+        run_watched(sim_options_from(options),
+                    [&](const SimOptions& o) { out = identify(d, o, signal, sp, io); });
+        return from_json(to_json(out));
+      },
+      py::arg("diagram"), py::arg("options"), py::arg("signal"), py::arg("spec"),
+      py::arg("identify_options") = py::dict(),
+      "step metrics, eq. (3) and the least-squares fit of a signal: {metrics, eq3, fit}");
+  m.def(
+      "deovershoot",
+      [](const Diagram& d, py::dict sim, py::dict info, const std::string& reference,
+         const std::string& output, py::dict options) {
+        const DeovershootOptions o =
+            parse_options(DeovershootOptions::table(), options, "deovershoot option");
+        DiagramFile f = file_from(d, sim, info);
+        DiagramFile g;
+        DeovershootReport rep;
+        run_watched(f.options, [&](const SimOptions& so) {
+          f.options = so;
+          g = deovershoot(f, reference, output, o, &rep);
+        });
+        g.options.interrupt = nullptr;
+        py::dict new_info;
+        new_info["description"] = g.description;
+        new_info["metadata"] = from_json(g.metadata);
+        new_info["plugins"] = g.plugins;
+        Json opts = sim_options_to_json(g.options);
+        opts["log"] = g.options.log;
+        return py::make_tuple(std::move(g.diagram), from_json(opts), new_info,
+                              from_json(to_json(rep)));
+      },
+      py::arg("diagram"), py::arg("options"), py::arg("info"), py::arg("reference"),
+      py::arg("output"), py::arg("deovershoot_options") = py::dict(),
+      "cascade an SMC in front of a PID loop: -> (new Diagram, its options, info, report dict)");
+  m.def(
+      "diagram_file_json",
+      [](const Diagram& d, py::dict options, py::dict info) {
+        return from_json(diagram_file_to_json(file_from(d, options, info)));
+      },
+      py::arg("diagram"), py::arg("options"), py::arg("info"),
+      "the diagram with its options, description, plugins and metadata as a JSON dict");
+  m.def("stepinfo_options", [] { return describe_options(StepSpec::table()); });
+  m.def("identify_options", [] { return describe_options(IdentifyOptions::table()); });
+  m.def("deovershoot_options", [] { return describe_options(DeovershootOptions::table()); });
 }
 
 }  // namespace blocksim::python

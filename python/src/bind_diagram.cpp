@@ -48,9 +48,25 @@ py::tuple file_tuple(DiagramFile f) {
   return py::make_tuple(std::move(f.diagram), from_json(options_json(f.options)), info);
 }
 
+bool on_main_thread() {
+  py::module_ threading = py::module_::import("threading");
+  const py::object main_ident = threading.attr("main_thread")().attr("ident");
+  return main_ident.equal(threading.attr("get_ident")());
+}
+
+// Python's signal handlers run on the main thread only, and only when something calls them
+// while simulate() holds no GIL: the engine polls this about every millisecond, and every 5 ms
+// it takes the GIL and runs them. The exception a handler raised (KeyboardInterrupt) is kept.
+struct SignalWatch {
+  std::chrono::steady_clock::time_point next{};
+  std::optional<py::error_already_set> raised;
+};
+
+}  // namespace
+
 // Simulation settings from keyword arguments: every value that cannot be a setting is a
 // ParamError naming it (a ValueError), like the values the settings parser rejects.
-SimOptions options_from(const py::dict& options) {
+SimOptions sim_options_from(const py::dict& options) {
   Json j = Json::object();
   for (auto item : options) {
     const std::string key = py::str(item.first).cast<std::string>();
@@ -71,21 +87,7 @@ SimOptions options_from(const py::dict& options) {
   return o;
 }
 
-bool on_main_thread() {
-  py::module_ threading = py::module_::import("threading");
-  const py::object main_ident = threading.attr("main_thread")().attr("ident");
-  return main_ident.equal(threading.attr("get_ident")());
-}
-
-// Python's signal handlers run on the main thread only, and only when something calls them
-// while simulate() holds no GIL: the engine polls this about every millisecond, and every 5 ms
-// it takes the GIL and runs them. The exception a handler raised (KeyboardInterrupt) is kept.
-struct SignalWatch {
-  std::chrono::steady_clock::time_point next{};
-  std::optional<py::error_already_set> raised;
-};
-
-Result run(const Model& model, SimOptions opt) {
+void run_watched(SimOptions opt, const std::function<void(const SimOptions&)>& body) {
   auto watch = std::make_shared<SignalWatch>();
   if (on_main_thread())
     opt.interrupt = [w = watch.get()] {
@@ -100,7 +102,7 @@ Result run(const Model& model, SimOptions opt) {
     };
   try {
     py::gil_scoped_release release;
-    return simulate(model, opt);
+    body(opt);
   } catch (const Interrupted&) {
     // A handler that raised something else than KeyboardInterrupt: that exception, as is.
     if (watch->raised && !watch->raised->matches(PyExc_KeyboardInterrupt)) {
@@ -109,6 +111,14 @@ Result run(const Model& model, SimOptions opt) {
     }
     throw;  // -> blocksim.Interrupted (a KeyboardInterrupt) with .result
   }
+}
+
+namespace {
+
+Result run(const Model& model, const SimOptions& opt) {
+  Result r;
+  run_watched(opt, [&](const SimOptions& o) { r = simulate(model, o); });
+  return r;
 }
 
 }  // namespace
@@ -184,7 +194,7 @@ void bind_diagram(py::module_& m) {
   m.def(
       "simulate",
       [](const Diagram& d, py::dict options) {
-        SimOptions opt = options_from(options);
+        SimOptions opt = sim_options_from(options);
         const Model model(d);
         return run(model, std::move(opt));
       },
@@ -192,7 +202,7 @@ void bind_diagram(py::module_& m) {
       "run a diagram; options as in the \"simulation\" JSON");
   m.def(
       "simulate_model",
-      [](const Model& model, py::dict options) { return run(model, options_from(options)); },
+      [](const Model& model, py::dict options) { return run(model, sim_options_from(options)); },
       py::arg("model"), py::arg("options"));
   m.def(
       "load_file",
@@ -216,7 +226,7 @@ void bind_diagram(py::module_& m) {
       [](const Model& model, py::dict options, int repetitions) {
         // Median wall time of `repetitions` runs timed inside C++ (the reference for the
         // Python-overhead benchmark).
-        const SimOptions opt = options_from(options);
+        const SimOptions opt = sim_options_from(options);
         py::gil_scoped_release release;
         std::vector<double> times;
         for (int i = 0; i < repetitions; ++i) {
