@@ -202,3 +202,109 @@ def test_deovershoot_option_errors():
         blocksim.deovershoot(str(MSD), "ref", "plant.y", settle=1)
     with pytest.raises(blocksim.ParamError, match="not driven by"):
         blocksim.deovershoot(str(MSD), "ref", "plant.y", loop_input="pid.y")
+
+
+# --- the C++ design library on any diagram (issue 11: items 1, 2, 8) ---
+
+E1 = ROOT / "diagrams" / "paper" / "e1_pid.json"
+
+
+class Doubler(blocksim.Block):
+    """y = 2 u, written in Python (a block JSON cannot re-create)."""
+
+    def __init__(self):
+        super().__init__()
+        self.add_input("u")
+        self.add_output("y")
+
+    def output(self, ctx, port, y):
+        y[0] = 2.0 * ctx.u(0)
+
+
+def msd_with(gain_block):
+    """The mass-spring-damper PID loop with the plant's input gain 2 in a separate block."""
+    d = blocksim.Diagram("msd, gain outside the plant")
+    d.add("Step", "ref", time=0.5, final=0.1)
+    d.add("PID", "pid", kp=32.0, ki=36.0, kd=9.2, n=100, b=1, c=0)
+    gain_block(d)
+    d.add("TransferFunction", "plant", num=[0.5], den=[1.0, 0.4, 4.0])
+    d.connect("ref.y", "pid.r")
+    d.connect("plant.y", "pid.y")
+    d.connect("pid.u", "dbl.u")
+    d.connect("dbl.y", "plant.u")
+    d.options.update(t_end=6.0, rtol=1e-8, atol=1e-10, output_step=0.01)
+    return d
+
+
+def test_stepinfo_e1_peak_without_a_derivative_is_exact():
+    m = blocksim.stepinfo(str(E1), "motor.y", final=1.0)
+    md = blocksim.stepinfo(str(E1), "motor.y", final=1.0, derivative="motor.dy")
+    assert m["runs"] == 2 and md["runs"] == 1
+    assert f"{m['t_peak']:.6g}" == "0.0167937"
+    w_n = blocksim.identify_from_overshoot(m["overshoot"], m["t_peak"])["w_n"]
+    assert f"{w_n:.6g}" == "188.307"
+    assert m["t_peak"] == pytest.approx(md["t_peak"], rel=2e-7)
+    ident = blocksim.identify(str(E1), "motor.y", final=1.0)
+    assert ident["eq3"]["w_n"] == pytest.approx(w_n, rel=1e-15)
+    assert ident["fit"]["converged"]
+
+
+def test_stepinfo_with_a_python_block_in_the_loop():
+    py = blocksim.stepinfo(msd_with(lambda d: d.add_block("dbl", Doubler())), "plant.y", final=0.1,
+                           t_step=0.5)
+    cpp = blocksim.stepinfo(msd_with(lambda d: d.add("Gain", "dbl", k=2.0)), "plant.y", final=0.1,
+                            t_step=0.5)
+    for k in ("overshoot", "t_peak", "rise_time", "settling_2", "undershoot"):
+        assert py[k] == pytest.approx(cpp[k], rel=1e-9, abs=1e-12), k
+    assert py["runs"] == 2
+
+
+def test_deovershoot_with_a_python_block_in_the_loop(tmp_path):
+    d = msd_with(lambda d: d.add_block("dbl", Doubler()))
+    new, rep = blocksim.deovershoot(d, "ref", "plant.y")
+    assert isinstance(new, blocksim.Diagram)  # JSON cannot hold the Python block
+    assert rep["before"]["overshoot"] > 0.1
+    assert rep["after"]["overshoot"] < 0.005
+    assert rep["after"]["settling_2"] <= rep["before"]["settling_2"]
+    assert ("smc.u", "pid.r") in new.connections and new.block_type("dbl") == "Doubler"
+    assert "smc" not in d.blocks  # the given diagram is unchanged
+    res = new.simulate(dt=1e-3)
+    assert (res["plant.y"].max() - 0.1) / 0.1 < 0.005
+    with pytest.raises(blocksim.DiagramError, match="dbl"):
+        blocksim.deovershoot(d, "ref", "plant.y", out=tmp_path / "x.json")
+
+
+def test_options_tables_drive_python_and_cli(cli):
+    import inspect
+    from blocksim import design
+    sig = inspect.signature(blocksim.stepinfo).parameters
+    for o in design.STEPINFO_OPTIONS:
+        if o["name"] in sig and not o["required"] and o["name"] != "derivative":
+            assert sig[o["name"]].default == o["default"], o["name"]
+    isig = inspect.signature(blocksim.identify).parameters
+    for o in design.IDENTIFY_OPTIONS:
+        assert isig[o["name"]].default == o["default"], o["name"]
+    for command, tables in (("stepinfo", [design.STEPINFO_OPTIONS]),
+                            ("identify", [design.STEPINFO_OPTIONS, design.IDENTIFY_OPTIONS]),
+                            ("deovershoot", [design.DEOVERSHOOT_OPTIONS])):
+        r = subprocess.run([cli, command, "--help"], capture_output=True, text=True, timeout=60)
+        for table in tables:
+            for o in table:
+                assert o["flag"] in r.stdout, (command, o["flag"])
+    # Options of the table by keyword, checked by it.
+    m = blocksim.stepinfo(str(MSD), "plant.y", final=0.1, t_step=0.5, band_2=0.05)
+    assert m["settling_2"] == pytest.approx(m["settling_5"], rel=1e-12)
+    with pytest.raises(blocksim.ParamError, match="band_2"):
+        blocksim.stepinfo(str(MSD), "plant.y", final=0.1, band_2=2.0)
+    _, rep = blocksim.deovershoot(str(MSD), "ref", "plant.y", boundary=None, fit=False)
+    assert rep["fit"] is None
+
+
+def test_identify_agrees_with_the_cli(cli):
+    p = blocksim.identify(str(MSD), "plant.y", final=0.1, t_step=0.5, fit_delay=True)
+    r = subprocess.run([cli, "identify", str(MSD), "--signal", "plant.y", "--final", "0.1",
+                        "--fit-delay", "--json"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    c = json.loads(r.stdout)
+    assert p["eq3"] == c["eq3"]
+    assert p["fit"]["w_n"] == pytest.approx(c["fit"]["w_n"], rel=1e-12)
