@@ -216,12 +216,25 @@ StepMetrics measure_step(const Diagram& diagram, const SimOptions& options,
       o2.output_times.clear();
       o2.log_steps = false;
       o2.log_events = false;
-      o2.progress = nullptr;
       if (peak.ok) add_grid(o2.output_times, peak);
       if (trough.ok) add_grid(o2.output_times, trough);
+      // The run stops at the first step past the last bracket: progress() flags it after that
+      // step is logged, and the interrupt check at the start of the next step throws Interrupted
+      // with everything logged so far. Neither callback changes the steps.
+      const double t_last =
+          std::max(peak.ok ? peak.hi : -kInfinity, trough.ok ? trough.hi : -kInfinity);
+      bool past = false;
+      o2.progress = [&past, t_last](double t) { past = past || t >= t_last; };
+      o2.interrupt = [&past, user = options.interrupt] { return past || (user && user()); };
       samples->t.clear();
       samples->u.clear();
-      const Result dense = simulate(model, o2);
+      Result dense;
+      try {
+        dense = simulate(model, o2);
+      } catch (const Interrupted& e) {
+        if (!past || !e.partial_result()) throw;  // the caller's interrupt
+        dense = *e.partial_result();
+      }
       m.runs = 2;
       std::vector<double> t, u;
       if (peak.ok) {
