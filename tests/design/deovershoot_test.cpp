@@ -113,10 +113,7 @@ TEST(Deovershoot, APluginBlockInTheLoop) {
   f.diagram.connect("plant.y", "pid.y");
   f.diagram.connect("pid.u", "dbl.u");
   f.diagram.connect("dbl.y", "plant.u");
-  f.options.t_end = 6;
-  f.options.rtol = 1e-8;
-  f.options.atol = 1e-10;
-  f.options.output_step = 0.01;
+  f.options = run_options(6, 0.01, 1e-8, 1e-10);
   f.plugins = {TEST_GOOD_PLUGIN};
   DeovershootReport rep;
   const DiagramFile g = deovershoot(f, "ref", "plant.y", {}, &rep);

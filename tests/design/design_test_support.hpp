@@ -2,12 +2,15 @@
 #pragma once
 
 #include <cmath>
+#include <initializer_list>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/registry.hpp"
+#include "blocksim/simulator.hpp"
 
 namespace blocksim::design_test {
 
@@ -33,6 +36,22 @@ inline std::set<std::string> keys(const Json& j) {
   return out;
 }
 
+// Connects each (output, input) pair.
+inline void connect_all(Diagram& d,
+                        std::initializer_list<std::pair<const char*, const char*>> pairs) {
+  for (const auto& [from, to] : pairs) d.connect(from, to);
+}
+
+// Settings of a run: t_end, output every dt, tolerances rtol and atol.
+inline SimOptions run_options(double t_end, double dt, double rtol, double atol) {
+  SimOptions o;
+  o.t_end = t_end;
+  o.output_step = dt;
+  o.rtol = rtol;
+  o.atol = atol;
+  return o;
+}
+
 // Step (time t_step, initial -> final) -> TransportDelay -> y'' = w_n^2 (u - y) - 2 zeta w_n y';
 // without `connect_ref` the delay's input is left for the caller.
 inline Diagram delayed_loop(double zeta, double w_n, double delay, double t_step, double initial,
@@ -47,14 +66,14 @@ inline Diagram delayed_loop(double zeta, double w_n, double delay, double t_step
   d.add("Integrator", "ydot");
   d.add("Integrator", "y", {{"x0", {initial}}});
   if (connect_ref) d.connect("ref.y", "delay.u");
-  d.connect("delay.y", "err.u1");
-  d.connect("y.y", "err.u2");
-  d.connect("err.y", "wn2.u");
-  d.connect("wn2.y", "acc.u1");
-  d.connect("ydot.y", "damp.u");
-  d.connect("damp.y", "acc.u2");
-  d.connect("acc.y", "ydot.u");
-  d.connect("ydot.y", "y.u");
+  connect_all(d, {{"delay.y", "err.u1"},
+                  {"y.y", "err.u2"},
+                  {"err.y", "wn2.u"},
+                  {"wn2.y", "acc.u1"},
+                  {"ydot.y", "damp.u"},
+                  {"damp.y", "acc.u2"},
+                  {"acc.y", "ydot.u"},
+                  {"ydot.y", "y.u"}});
   return d;
 }
 

@@ -73,11 +73,7 @@ TEST(Identify, FitRecoversSyntheticParameters) {
 
 TEST(Identify, FitRecoversASimulatedDelayedLoop) {
   const double zeta = 0.2, w_n = 8.0, delay = 0.2, t_step = 0.1;
-  SimOptions o;
-  o.t_end = 4;
-  o.output_step = 1e-3;
-  o.rtol = 1e-11;
-  o.atol = 1e-13;
+  SimOptions o = run_options(4, 1e-3, 1e-11, 1e-13);
   o.log = {"y.y"};
   const Result r = simulate(delayed_loop(zeta, w_n, delay, t_step, 0.0, 2.0), o);
   const SecondOrderFit fit = fit_second_order(r.t, r.column("y.y"), 2.0, t_step, true);

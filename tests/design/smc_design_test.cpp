@@ -52,18 +52,13 @@ TEST(SmcDesign, DesignedSmcSettlesInTheTargetTimeOnTheModel) {
   Diagram c = delayed_loop(zeta, w_n, 0.0, 0.0, 0.0, 1.0, false);
   c.add("SlidingModeController", "smc", d.params);
   c.add("StepInfo", "si", {{"final", 1.0}});
-  c.connect("ref.y", "smc.y_ref");
-  c.connect("y.y", "smc.y");
-  c.connect("ydot.y", "smc.y_dot");
-  c.connect("smc.u", "delay.u");
-  c.connect("y.y", "si.u");
-  c.connect("ydot.y", "si.u_dot");
-  SimOptions o;
-  o.t_end = 0.2;
-  o.output_step = 1e-3;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  const Result r = simulate(c, o);
+  connect_all(c, {{"ref.y", "smc.y_ref"},
+                  {"y.y", "smc.y"},
+                  {"ydot.y", "smc.y_dot"},
+                  {"smc.u", "delay.u"},
+                  {"y.y", "si.u"},
+                  {"ydot.y", "si.u_dot"}});
+  const Result r = simulate(c, run_options(0.2, 1e-3, 1e-10, 1e-12));
   const double t_reach = d.lambda / (w_n * w_n * d.rho);
   EXPECT_LT(r.column("si.overshoot").back(), 1e-9);
   EXPECT_GT(r.column("si.settling_2").back(), t_s);

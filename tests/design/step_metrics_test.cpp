@@ -50,10 +50,7 @@ namespace {
 DiagramFile second_order_file(double zeta, double w_n, double t_step, double t_end) {
   DiagramFile f;
   f.diagram = delayed_loop(zeta, w_n, 0.0, t_step, 0.0, 1.0);
-  f.options.t_end = t_end;
-  f.options.output_step = t_end / 100;
-  f.options.rtol = 1e-10;
-  f.options.atol = 1e-12;
+  f.options = run_options(t_end, t_end / 100, 1e-10, 1e-12);
   return f;
 }
 
@@ -95,10 +92,7 @@ TEST(StepMetrics, UndershootWithoutDerivativeIsRefinedToo) {
                  {"den", {1.0, 2 * zeta * w_n, w_n * w_n}},
                  {"output_derivative", true}});
   f.diagram.connect("ref.y", "g.u");
-  f.options.t_end = 3;
-  f.options.output_step = 0.1;
-  f.options.rtol = 1e-10;
-  f.options.atol = 1e-12;
+  f.options = run_options(3, 0.1, 1e-10, 1e-12);
   StepSpec spec;
   spec.t_step = 0.1;
   const StepMetrics sampled = measure_step(f, "g.y", spec);
@@ -146,9 +140,7 @@ TEST(StepMetrics, APluginBlockInTheLoop) {
                 {{"num", {0.5 * w_n * w_n}}, {"den", {1.0, 2 * zeta * w_n, w_n * w_n}}});
   f.diagram.connect("ref.y", "dbl.u");
   f.diagram.connect("dbl.y", "g.u");
-  f.options.t_end = 5;
-  f.options.rtol = 1e-10;
-  f.options.atol = 1e-12;
+  f.options = run_options(5, 0, 1e-10, 1e-12);
   const StepMetrics m = measure_step(f, "g.y", StepSpec{});
   EXPECT_NEAR(m.t_peak / peak_time_of(zeta, w_n), 1.0, 1e-8);
   EXPECT_NEAR(m.overshoot / overshoot_of(zeta), 1.0, 1e-8);
