@@ -45,6 +45,7 @@ class TableFlags {
       if (!s.required && !d.is_null() && !(d.is_string() && d.get<std::string>().empty()))
         help += " (default " + (d.is_string() ? d.get<std::string>() : d.dump()) + ")";
       v.option = cmd->add_option(option_flag(s, defaults), v.text, help);
+      v.option->type_name(s.kind == ParamKind::String ? "TEXT" : "NUMBER");
       if (s.required) v.option->required();
     }
   }
@@ -113,6 +114,9 @@ void add_step_options(CLI::App* cmd, StepArgs& a) {
   add_common(cmd, a.common);
   cmd->add_option("--signal", a.signal, "the response (\"block.port\")")->required();
   a.spec = std::make_unique<TableFlags>(cmd, StepSpec::table());
+  cmd->get_option("--t-step")
+      ->description(
+          "time of the step [s] (default: the time of the diagram's only Step block, else 0)");
   cmd->add_flag("--json", a.common.json, "print JSON");
 }
 
