@@ -3,6 +3,8 @@
 //   than the PID's, checked on the returned diagram independently of StepInfo; it loads from a
 //   file;
 // - a loop with a C++ plugin block: the new diagram shares it, lists the plugin and saves;
+// - subsystems stay subsystems (the new diagram saves); a block added as an object is shared and
+//   the new diagram runs, but cannot be saved;
 // - parameter errors, matched by message.
 #include "blocksim/design/deovershoot.hpp"
 
@@ -129,4 +131,33 @@ TEST(Deovershoot, APluginBlockInTheLoop) {
   const Result r = simulate(back.diagram, back.options);
   const auto y = r.column("plant.y");
   EXPECT_LT((*std::max_element(y.begin(), y.end()) - 0.1) / 0.1, 0.005);
+}
+
+TEST(Deovershoot, SubsystemsAndObjectBlocks) {
+  // Subsystems are copied as subsystems (the new diagram saves and loads again) ...
+  const DiagramFile f = load_diagram_file(
+      std::string(BLOCKSIM_SOURCE_DIR) + "/diagrams/subsystem_feedback.json", {{"ki", 60}});
+  DeovershootReport rep;
+  const DiagramFile g = deovershoot(f, "ref", "plant.y", {}, &rep);
+  EXPECT_GT(rep.before.overshoot, 0.2);
+  EXPECT_LT(rep.after.overshoot, 0.005);
+  EXPECT_TRUE(g.diagram.entry("ctrl").subsystem != nullptr);
+  EXPECT_NO_THROW(load_diagram_json(diagram_file_to_json(g), "<deovershoot>"));
+
+  // ... and a block added as an object (as Python blocks are) is shared as it is: the new
+  // diagram runs but cannot be saved. Here the mass-spring-damper's plant.
+  DiagramFile h = load_diagram_file(kMsd);
+  const std::shared_ptr<const Block> plant = h.diagram.entry("plant").block;
+  Diagram objects;
+  for (const auto& e : h.diagram.entries())
+    if (e.name == "plant")
+      objects.add_block(e.name, plant, "ObjectPlant");
+    else
+      objects.add(e.type, e.name, e.params);
+  for (const auto& c : h.diagram.connections()) objects.connect(c.from, c.to);
+  h.diagram = objects;
+  const DiagramFile k = deovershoot(h, "ref", "plant.y", {}, &rep);
+  EXPECT_LT(rep.after.overshoot, 0.005);
+  EXPECT_EQ(k.diagram.entry("plant").block, plant);
+  EXPECT_THROW_MSG(diagram_file_to_json(k), DiagramError, "plant", "added as a C++ object");
 }
