@@ -1,5 +1,6 @@
-# libblocksim: the engine (core/) and the built-in block library (blocks/) in one shared library,
-# so that the CLI, the Python module and plugins all see one registry.
+# libblocksim: the engine (core/) and the built-in block library (blocks/, added as objects by
+# blocks/CMakeLists.txt) in one shared library, so that the CLI, the Python module and plugins
+# all see one registry. The engine's include path is core/include only.
 add_library(blocksim SHARED
   src/block.cpp
   src/errors.cpp
@@ -7,6 +8,7 @@ add_library(blocksim SHARED
   src/params.cpp
   src/registry.cpp
   src/diagram.cpp
+  src/subsystem.cpp
   src/model.cpp
   src/cvode_integrator.cpp
   src/simulator.cpp
@@ -22,7 +24,6 @@ add_library(blocksim SHARED
 add_library(blocksim::blocksim ALIAS blocksim)
 target_include_directories(blocksim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/blocks/include>
   $<INSTALL_INTERFACE:include>)
 target_link_libraries(blocksim
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
@@ -45,7 +46,7 @@ if(NOT SKBUILD)
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(TARGETS blocksim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  install(DIRECTORY include/ ${PROJECT_SOURCE_DIR}/blocks/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   set(config_dir ${CMAKE_INSTALL_LIBDIR}/cmake/blocksim)
   install(EXPORT blocksimTargets NAMESPACE blocksim:: DESTINATION ${config_dir})
   configure_package_config_file(cmake/blocksimConfig.cmake.in

@@ -15,7 +15,7 @@ set_target_properties(blocksim_design PROPERTIES EXPORT_NAME design)
 target_include_directories(blocksim_design PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(blocksim_design PUBLIC blocksim PRIVATE $<BUILD_INTERFACE:blocksim_warnings>)
+target_link_libraries(blocksim_design PUBLIC blocksim blocksim_blocks PRIVATE $<BUILD_INTERFACE:blocksim_warnings>)
 
 # The CLI's design commands, linked into the blocksim executable (core/cli/main.cpp calls
 # add_design_commands()).

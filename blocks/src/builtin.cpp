@@ -27,7 +27,6 @@
 #include "blocksim/blocks/state_space.hpp"
 #include "blocksim/blocks/step.hpp"
 #include "blocksim/blocks/step_info.hpp"
-#include "blocksim/blocks/subsystem.hpp"
 #include "blocksim/blocks/sum.hpp"
 #include "blocksim/blocks/time_table.hpp"
 #include "blocksim/blocks/transfer_function.hpp"
@@ -35,12 +34,11 @@
 #include "blocksim/blocks/unit_delay.hpp"
 #include "blocksim/blocks/zero_order_hold.hpp"
 #include "blocksim/registry.hpp"
+#include "blocksim/subsystem.hpp"
 
 namespace blocksim {
 
 void register_builtin_blocks(Registry& r) {
-  r.add<Inport>();
-  r.add<Outport>();
   r.add<Constant>();
   r.add<Step>();
   r.add<Gain>();
@@ -74,6 +72,16 @@ void register_builtin_blocks(Registry& r) {
   r.add<SlidingModeController>();
   r.add<DelayRobustSMC>();
   r.add<StepInfo>();
+}
+
+Registry& default_registry() {
+  static Registry* registry = [] {
+    auto* r = new Registry;  // never destroyed: plugins' blocks may outlive static destruction
+    add_structure_types(*r);
+    register_builtin_blocks(*r);
+    return r;
+  }();
+  return *registry;
 }
 
 }  // namespace blocksim

@@ -101,7 +101,7 @@ int run(const std::string& file, const std::vector<std::string>& sets, const Jso
   df.options.interrupt = [] { return g_interrupted != 0; };
   catch_sigint();
   try {
-    const Result r = simulate(df.diagram, df.options);
+    const Result r = df.model ? simulate(*df.model, df.options) : simulate(df.diagram, df.options);
     if (!out.empty()) r.write(out);
     if (!quiet)
       std::fprintf(

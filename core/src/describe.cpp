@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "blocksim/sim_options.hpp"
+#include "blocksim/subsystem.hpp"
 
 namespace blocksim {
 namespace {
@@ -194,7 +195,7 @@ Json diagram_json_schema(const Registry& r) {
        {"additionalProperties", false},
        {"properties",
         {{"name", name},
-         {"type", {{"const", "Subsystem"}}},
+         {"type", {{"const", Subsystem::kType}}},
          {"file", str},
          {"diagram", {{"$ref", "#"}}},
          {"metadata", Json::object()},

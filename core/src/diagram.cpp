@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
-#include "blocksim/blocks/subsystem.hpp"
+#include "blocksim/subsystem.hpp"
 #include "suggest.hpp"
 
 namespace blocksim {
@@ -47,10 +47,10 @@ const Block& Diagram::insert(BlockEntry e) {
   index_[e.name] = entries_.size();
   drivers_.emplace_back(e.block->inputs().size(), -1);
   int position = -1;
-  if (e.type == "Inport" && !e.subsystem) {
+  if (!e.subsystem && dynamic_cast<const Inport*>(e.block.get())) {
     position = static_cast<int>(inports_.size());
     inports_.push_back(e.name);
-  } else if (e.type == "Outport" && !e.subsystem) {
+  } else if (!e.subsystem && dynamic_cast<const Outport*>(e.block.get())) {
     position = static_cast<int>(outports_.size());
     outports_.push_back(e.name);
   }
@@ -90,7 +90,7 @@ const Block& Diagram::add_subsystem(const std::string& name, const Diagram& inne
   auto copy = std::make_shared<const Diagram>(inner);
   BlockEntry e;
   e.name = name;
-  e.type = "Subsystem";
+  e.type = Subsystem::kType;
   e.subsystem = copy;
   e.block = std::make_shared<Subsystem>(*copy);
   return insert(std::move(e));
@@ -170,14 +170,68 @@ void Diagram::connect(const PortRef& from, const PortRef& to) {
     throw DiagramError("input " + to_name + " is driven twice: by " + port_name(c->from, true) +
                            " and by " + from_name,
                        "an input takes one signal; add a Sum to combine them");
-  const int wf = src.block->outputs()[from.port].width;
-  const int wt = dst.block->inputs()[to.port].width;
-  if (wf != wt)
-    throw DiagramError("width mismatch connecting " + from_name + " (width " + std::to_string(wf) +
-                           ") to " + to_name + " (width " + std::to_string(wt) + ")",
-                       "use Mux/Demux or set the blocks' widths to agree");
+  check_widths(*src.block, from, *dst.block, to);
   drivers_[entry_index(to.block)][to.port] = static_cast<int>(connections_.size());
   connections_.push_back({from, to});
+}
+
+void Diagram::check_widths(const Block& src, const PortRef& from, const Block& dst,
+                           const PortRef& to) const {
+  const int wf = src.outputs()[from.port].width;
+  const int wt = dst.inputs()[to.port].width;
+  if (wf != wt)
+    throw DiagramError("width mismatch connecting " + from.block + "." +
+                           src.outputs()[from.port].name + " (width " + std::to_string(wf) +
+                           ") to " + to.block + "." + dst.inputs()[to.port].name + " (width " +
+                           std::to_string(wt) + ")",
+                       "use Mux/Demux or set the blocks' widths to agree");
+}
+
+const Block& Diagram::set_params(const std::string& name, const Json& changes,
+                                 const Registry& registry) {
+  const int i = entry_index(name);
+  if (i < 0) entry(name);  // throws "unknown block" with a hint
+  BlockEntry& e = entries_[static_cast<std::size_t>(i)];
+  if (e.subsystem || e.params.is_null())
+    throw DiagramError(describe_block(name, e.type) +
+                           ": parameters can only be set on blocks "
+                           "added by type name",
+                       e.subsystem ? "set a parameter of the diagram it was made from"
+                                   : "re-create the object and add it again");
+  if (!changes.is_object()) throw ParamError("", "parameters must be an object of name: value");
+  Json params = e.params;
+  for (auto it = changes.begin(); it != changes.end(); ++it) params[it.key()] = it.value();
+  std::shared_ptr<const Block> block;
+  Json normalized;
+  try {
+    const BlockType& t = registry.get(e.type);
+    normalized = t.normalize(params);
+    block = t.create(params);
+  } catch (Error& err) {
+    err.add_context(describe_block(name, e.type));
+    throw;
+  }
+  // Every connection keeps its port (by index and name) and widths must still agree.
+  auto same_port = [&](const auto& before, const auto& after, int k, const char* dir) {
+    if (k < static_cast<int>(after.size()) && after[k].name == before[k].name) return;
+    throw DiagramError(describe_block(name, e.type) + ": the new parameters remove " + dir +
+                           " port \"" + before[k].name + "\", which is connected",
+                       "disconnect it first, or keep the number of ports");
+  };
+  for (const auto& c : connections_) {
+    if (c.from.block == name) {
+      same_port(e.block->outputs(), block->outputs(), c.from.port, "output");
+      check_widths(*block, c.from, *entry(c.to.block).block, c.to);
+    }
+    if (c.to.block == name) {
+      same_port(e.block->inputs(), block->inputs(), c.to.port, "input");
+      check_widths(*entry(c.from.block).block, c.from, *block, c.to);
+    }
+  }
+  drivers_[static_cast<std::size_t>(i)].resize(block->inputs().size(), -1);
+  e.params = std::move(normalized);
+  e.block = std::move(block);
+  return *e.block;
 }
 
 const Connection* Diagram::driver_of(const PortRef& input) const {

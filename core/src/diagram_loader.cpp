@@ -13,6 +13,7 @@
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/plugin.hpp"
+#include "blocksim/subsystem.hpp"
 #include "expressions.hpp"
 #include "json_reader.hpp"
 #include "suggest.hpp"
@@ -355,7 +356,7 @@ class Loader {
       failed.insert(name);
       return;
     }
-    if (type == "Subsystem") {
+    if (type == Subsystem::kType) {
       add_subsystem(b, ptr, who, name, given, base_dir, params, stack, out, depth, failed);
       return;
     }
@@ -631,28 +632,14 @@ void apply_block_overrides(DiagramFile& f, const std::vector<Override>& block_ov
     const std::string block = o.target.substr(0, dot), param = o.target.substr(dot + 1);
     try {
       const BlockEntry& e = f.diagram.entry(block);
-      if (e.subsystem || e.type == "Custom")
+      if (e.subsystem || e.params.is_null())
         throw ParamError(param, "--set on a subsystem or custom block is not supported",
                          "set a diagram parameter instead");
-      Json params = e.params;
       ParameterTable table;
       for (auto it = f.parameters.begin(); it != f.parameters.end(); ++it)
         table.define(it.key(), it.value());
-      params[param] = o.value.is_string() ? table.resolve(o.value) : o.value;
-      // Rebuild the diagram with the one block replaced, keeping order and connections.
-      Diagram rebuilt;
-      for (const auto& x : f.diagram.entries()) {
-        if (x.name == block)
-          rebuilt.add(x.type, x.name, params, registry);
-        else if (x.subsystem)
-          rebuilt.add_subsystem(x.name, *x.subsystem);
-        else if (x.type == "Custom" || x.params.is_null())
-          rebuilt.add_block(x.name, x.block, x.type);
-        else
-          rebuilt.add(x.type, x.name, x.params, registry);
-      }
-      for (const auto& c : f.diagram.connections()) rebuilt.connect(c.from, c.to);
-      f.diagram = std::move(rebuilt);
+      f.diagram.set_params(block, {{param, o.value.is_string() ? table.resolve(o.value) : o.value}},
+                           registry);
     } catch (const Error& e) {
       problems.push_back("--set " + o.target + ": " + e.what());
     }
@@ -675,8 +662,9 @@ void check_log(const Model& model, const Json& doc, const std::vector<std::strin
   }
 }
 
-DiagramFile finish(const Json& doc, const std::string& origin, const std::string& base_dir,
-                   Session& session, const std::string& path) {
+DiagramFile finish(std::shared_ptr<const Json> source, const std::string& origin,
+                   const std::string& base_dir, Session& session, const std::string& path) {
+  const Json& doc = *source;
   Json param_overrides = Json::object();
   std::vector<Override> block_overrides;
   for (const auto& o : session.options.overrides) {
@@ -688,6 +676,7 @@ DiagramFile finish(const Json& doc, const std::string& origin, const std::string
   auto& problems = session.problems;
   DiagramFile out;
   out.path = path;
+  out.source = std::move(source);
   Loader loader(session);
   const std::string self = path.empty() ? "" : canonical(path);
   loader.build(doc, origin, "", base_dir, {}, param_overrides,
@@ -696,8 +685,8 @@ DiagramFile finish(const Json& doc, const std::string& origin, const std::string
   out.unchecked = session.unchecked;
   if (problems.empty() && out.unchecked.empty()) {
     try {
-      const Model check(out.diagram);  // unconnected inputs, algebraic loops
-      check_log(check, doc, out.options.log, origin, problems);
+      out.model = std::make_shared<const Model>(out.diagram);  // unconnected inputs, loops
+      check_log(*out.model, doc, out.options.log, origin, problems);
     } catch (const Error& e) {
       problems.push_back(origin + ": " + e.what());
     }
@@ -738,7 +727,7 @@ DiagramFile load_diagram_file(const std::string& path, const LoadOptions& option
   Loader reader(session);
   const auto doc = reader.read(path, path);
   if (!doc) throw DiagramError(session.problems.front());
-  return finish(*doc, path, dir_of(path), session, path);
+  return finish(doc, path, dir_of(path), session, path);
 }
 
 DiagramFile load_diagram_file(const std::string& path, const std::vector<Override>& overrides,
@@ -752,7 +741,7 @@ DiagramFile load_diagram_json(const Json& doc, const std::string& origin,
                               const std::string& base_dir, const LoadOptions& options,
                               const Registry& registry) {
   Session session(registry, options);
-  return finish(doc, origin, base_dir, session, "");
+  return finish(std::make_shared<const Json>(doc), origin, base_dir, session, "");
 }
 
 DiagramFile load_diagram_json(const Json& doc, const std::string& origin,

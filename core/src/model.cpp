@@ -6,6 +6,7 @@
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/subsystem.hpp"
 
 namespace blocksim {
 namespace {
@@ -54,7 +55,7 @@ class Flattener {
       const BlockEntry& e = entries[k];
       base[k] = static_cast<int>(resolved_.size());
       resolved_.resize(resolved_.size() + e.block->outputs().size(), kUnknown);
-      if (e.subsystem || e.type == "Inport" || e.type == "Outport") continue;
+      if (dynamic_cast<const FlattenedBlock*>(e.block.get())) continue;  // structure only
       flat[k] = static_cast<int>(blocks.size());
       FlatBlock fb;
       fb.path = prefix + e.name;

@@ -1,6 +1,5 @@
 #include "blocksim/registry.hpp"
 
-#include "blocksim/blocks/builtin.hpp"
 #include "suggest.hpp"
 
 namespace blocksim {
@@ -25,15 +24,6 @@ std::vector<std::string> Registry::names() const {
   std::vector<std::string> out;
   for (const auto& kv : types_) out.push_back(kv.first);
   return out;
-}
-
-Registry& default_registry() {
-  static Registry* registry = [] {
-    auto* r = new Registry;  // never destroyed: plugins' blocks may outlive static destruction
-    register_builtin_blocks(*r);
-    return r;
-  }();
-  return *registry;
 }
 
 }  // namespace blocksim

@@ -50,6 +50,12 @@ class Diagram:
         self._source = None
         return name
 
+    def set_params(self, name: str, **params) -> None:
+        """Change parameters of block ``name`` in place: the block is re-created with them and
+        its connections checked again (the diagram is unchanged when that fails)."""
+        self._d.set_params(name, params)
+        self._source = None
+
     def connect(self, src: str, *dsts: str) -> None:
         """Connect output ``src`` ("block.port") to one or more inputs."""
         if not dsts:
@@ -115,12 +121,27 @@ class Diagram:
         return _core.Model(self._d)
 
     def _with_overrides(self, params: Mapping[str, Any]) -> "Diagram":
-        if self._python_blocks:
-            raise _core.DiagramError("params= needs a diagram without Python-defined blocks")
-        if self._source and self._source[0] == "file":
-            return load(self._source[1], overrides=dict(params))
-        doc = self.to_dict()
-        return load(doc, overrides=dict(params), base_dir=self._source[2] if self._source else ".")
+        """A copy with ``params`` applied: block parameters ("pid.kp") are set in place on a
+        copy (any diagram, Python blocks too); diagram parameters ("Kp") are re-evaluated from
+        the document parsed at load, without reading the file again."""
+        diagram_params = {k: v for k, v in params.items() if "." not in k}
+        if diagram_params:
+            if self._python_blocks or not self._source:
+                raise _core.DiagramError(
+                    "params= with diagram parameters needs a diagram loaded from a file or dict "
+                    "(without Python-defined blocks); set block parameters (\"block.param\") "
+                    "instead")
+            _, (origin, doc), base_dir = self._source
+            copy = _from_core(*_core.load_json(doc, origin, base_dir, dict(params), False))
+            copy._source = self._source
+            return copy
+        copy = Diagram(self.description)
+        copy.__dict__.update({k: v for k, v in self.__dict__.items() if k != "_d"})
+        copy._d = self._d.copy()
+        for target, value in params.items():
+            block, param = target.split(".", 1)
+            copy._d.set_params(block, {param: value})
+        return copy
 
     # --- saving and display ---
     def to_dict(self) -> dict:
@@ -161,22 +182,23 @@ def load(source: str | os.PathLike | Mapping, overrides: Mapping[str, Any] | Non
     ov = dict(overrides or {})
     ov.update(parameters)
     if isinstance(source, Mapping):
-        core, options, info = _core.load_json(dict(source), "<dict>", base_dir, ov, allow_plugins)
-        kind, payload = "dict", dict(source)
+        d = _from_core(*_core.load_json(dict(source), "<dict>", base_dir, ov, allow_plugins))
+        d._source = ("dict", ("<dict>", dict(source)), base_dir)
     else:
         path = os.fspath(source)
-        core, options, info = _core.load_file(path, ov, allow_plugins)
-        kind, payload, base_dir = "file", path, os.path.dirname(path) or "."
+        d = _from_core(*_core.load_file(path, ov, allow_plugins))
+        # The document as parsed, so that params= re-evaluates it without reading the file again.
+        d._source = ("file", (path, d._document), os.path.dirname(path) or ".")
+    del d._document
+    return d
+
+
+def _from_core(core, options, info) -> Diagram:
     d = Diagram(info["description"])
     d._d = core
     d.options = options
     d.parameters = info["parameters"]
     d.metadata = info["metadata"]
     d.plugins = list(info["plugins"])
-    d._source = (kind, payload, base_dir)
+    d._document = info["source"]
     return d
-
-
-# The settings in simulate()'s docstring come from the engine's table, like the file format's.
-Diagram.simulate.__doc__ += "\n".join(
-    "        " + line for line in _core.simulation_settings().splitlines()[1:])

@@ -43,6 +43,7 @@ py::tuple file_tuple(DiagramFile f) {
   info["metadata"] = from_json(f.metadata);
   info["plugins"] = f.plugins;
   info["path"] = f.path;
+  info["source"] = from_json(*f.source);
   return py::make_tuple(std::move(f.diagram), from_json(options_json(f.options)), info);
 }
 
@@ -143,6 +144,13 @@ void bind_diagram(py::module_& m) {
           py::arg("name"), py::arg("diagram"))
       .def("connect", py::overload_cast<const std::string&, const std::string&>(&Diagram::connect),
            py::arg("src"), py::arg("dst"))
+      .def(
+          "set_params",
+          [](Diagram& d, const std::string& name, py::dict params) {
+            d.set_params(name, to_json(params));
+          },
+          py::arg("name"), py::arg("params"))
+      .def("copy", [](const Diagram& d) { return Diagram(d); })
       .def("block_names",
            [](const Diagram& d) {
              std::vector<std::string> out;

@@ -54,6 +54,13 @@ class Diagram {
   // DiagramError when that would nest subsystems deeper than kMaxSubsystemDepth.
   const Block& add_subsystem(const std::string& name, const Diagram& inner);
 
+  // Re-creates block `name` (one added by type name) with `changes` applied to its parameters,
+  // keeping its connections, which are checked again (ports and widths); on any error the
+  // diagram is unchanged. The way to change a parameter without rebuilding the diagram (--set,
+  // Python's params=, sweeps). Throws DiagramError for subsystems and blocks added as objects,
+  // ParamError for bad values.
+  const Block& set_params(const std::string& name, const Json& changes,
+                          const Registry& registry = default_registry());
   // "block.port" (or "block" when it has exactly one port of that direction).
   void connect(const std::string& from, const std::string& to);
   void connect(const PortRef& from, const PortRef& to);
@@ -80,6 +87,8 @@ class Diagram {
 
  private:
   const Block& insert(BlockEntry entry);
+  void check_widths(const Block& src, const PortRef& from, const Block& dst,
+                    const PortRef& to) const;
   PortRef parse(const std::string& text, bool output) const;
   std::vector<BlockEntry> entries_;
   std::unordered_map<std::string, std::size_t> index_;

@@ -3,6 +3,7 @@
 // and saved back so that load -> save -> load simulates identically.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,13 @@ struct DiagramFile {
   std::string path;                  // "" when loaded from a JSON value
   // With PluginPolicy::Never: what could not be checked without loading plugins.
   std::vector<std::string> unchecked;
+  // The top document as parsed: load_diagram_json(*source, path, ...) with other overrides
+  // re-evaluates the parameters without reading the file again.
+  std::shared_ptr<const Json> source;
+  // `diagram` compiled at load (that is how unconnected inputs and algebraic loops are found);
+  // simulate it rather than compiling again. Null when blocks were left unchecked; stale once
+  // `diagram` is changed (set_params, connect...): then compile anew.
+  std::shared_ptr<const Model> model;
 };
 
 // Throws DiagramError listing every problem found ("N problems in FILE:" then one per line).

@@ -53,7 +53,8 @@ class Registry {
   std::map<std::string, BlockType> types_;
 };
 
-// The process-wide registry with every built-in block registered.
+// The process-wide registry: Inport, Outport and every built-in block. Declared by the engine,
+// defined by the block library (blocks/src/builtin.cpp), so that the engine names no block type.
 Registry& default_registry();
 
 }  // namespace blocksim

@@ -1,6 +1,7 @@
-// Subsystem plumbing: Inport and Outport mark a diagram's external ports; Subsystem wraps a
-// diagram as a block. All three vanish when the model is compiled (flattening), so their calc
-// methods are never called.
+// Diagram structure, part of the engine (not of the block library): Inport and Outport mark a
+// diagram's external ports; Subsystem wraps a diagram as a block. All three vanish when the model
+// is compiled (flattening), so their calc methods are never called. The engine recognises them by
+// type (dynamic_cast), never by type name.
 //
 // Inport   | outputs: y (width)        | params: width
 // Outport  | inputs:  u (width)        | params: width
@@ -13,6 +14,7 @@
 namespace blocksim {
 
 class Diagram;
+class Registry;
 
 // Shared by blocks that the compiler removes; calling them is a logic error.
 class FlattenedBlock : public Block {
@@ -44,7 +46,11 @@ class Outport : public FlattenedBlock {
 
 class Subsystem : public FlattenedBlock {
  public:
+  static constexpr const char* kType = "Subsystem";  // its "type" in diagram files
   explicit Subsystem(const Diagram& inner);
 };
+
+// Registers Inport and Outport, the types every registry needs for subsystems.
+void add_structure_types(Registry& registry);
 
 }  // namespace blocksim

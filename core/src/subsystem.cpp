@@ -1,6 +1,7 @@
-#include "blocksim/blocks/subsystem.hpp"
+#include "blocksim/subsystem.hpp"
 
 #include "blocksim/diagram.hpp"
+#include "blocksim/registry.hpp"
 
 namespace blocksim {
 
@@ -27,6 +28,11 @@ Subsystem::Subsystem(const Diagram& inner) {
     add_input(name, inner.entry(name).block->outputs()[0].width);
   for (const auto& name : inner.outports())
     add_output(name, inner.entry(name).block->inputs()[0].width, Feedthrough::all());
+}
+
+void add_structure_types(Registry& registry) {
+  registry.add<Inport>();
+  registry.add<Outport>();
 }
 
 }  // namespace blocksim
