@@ -5,6 +5,17 @@
 #include "support.hpp"
 
 namespace blocksim {
+namespace {
+PiecewiseBlock::Switching edges(const DeadZone::Params& p) {
+  if (!std::isfinite(p.start))
+    throw ParamError("start", "must be finite, got " + format_number(p.start));
+  if (!std::isfinite(p.end)) throw ParamError("end", "must be finite, got " + format_number(p.end));
+  if (!(p.start <= p.end))
+    throw ParamError(
+        "end", "must be >= start = " + format_number(p.start) + ", got " + format_number(p.end));
+  return {p.start, p.end, "start", "end"};
+}
+}  // namespace
 
 const ParamTable<DeadZone::Params>& DeadZone::param_table() {
   static const auto t =
@@ -15,64 +26,12 @@ const ParamTable<DeadZone::Params>& DeadZone::param_table() {
   return t;
 }
 
-DeadZone::DeadZone(const Params& p) : start_(p.start), end_(p.end), width_(p.width) {
-  if (!std::isfinite(start_))
-    throw ParamError("start", "must be finite, got " + format_number(start_));
-  if (!std::isfinite(end_)) throw ParamError("end", "must be finite, got " + format_number(end_));
-  if (!(start_ <= end_))
-    throw ParamError(
-        "end", "must be >= start = " + format_number(start_) + ", got " + format_number(end_));
-  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
-  add_input("u", width_);
-  add_output("y", width_);
-  add_discrete_states(std::vector<double>(width_, 0.0));
-  for (int k = 0; k < width_; ++k) {
-    add_zero_crossing(support::element_name("end", k, width_));
-    add_zero_crossing(support::element_name("start", k, width_));
-  }
-}
+DeadZone::DeadZone(const Params& p) : PiecewiseBlock(p.width, edges(p)) {}
 
 void DeadZone::calc_output(const Context& ctx, int, double* y) const {
   const double* u = ctx.input(0);
   const double* m = ctx.xd();
-  for (int k = 0; k < width_; ++k) y[k] = m[k] > 0 ? u[k] - end_ : (m[k] < 0 ? u[k] - start_ : 0.0);
-}
-
-void DeadZone::calc_zero_crossings(const Context& ctx, double* g) const {
-  const double* u = ctx.input(0);
-  const double* m = ctx.xd();
-  for (int k = 0; k < width_; ++k) {
-    g[2 * k] = support::tie(u[k] - end_, m[k] > 0 ? 1.0 : -1.0);
-    g[2 * k + 1] = support::tie(u[k] - start_, m[k] < 0 ? -1.0 : 1.0);
-  }
-}
-
-void DeadZone::on_zero_crossing(int index, bool, EventContext& ctx) const {
-  const int k = index / 2;
-  double* m = ctx.xd_mut();
-  m[k] = support::three_way(ctx.input(0)[k], start_, end_, static_cast<int>(m[k]));
-}
-
-void DeadZone::initialize(EventContext& ctx) const {
-  const double* u = ctx.input(0);
-  double* m = ctx.xd_mut();
-  for (int k = 0; k < width_; ++k) m[k] = support::three_way(u[k], start_, end_, 0);
-}
-
-double DeadZone::next_time_event(const Context& ctx) const {
-  const double* u = ctx.input(0);
-  const double* m = ctx.xd();
-  for (int k = 0; k < width_; ++k)
-    if (!support::agrees(static_cast<int>(m[k]), u[k], start_, end_))
-      return support::refresh_time(ctx.time());
-  return kInfinity;
-}
-
-void DeadZone::on_time_event(EventContext& ctx) const {
-  const double* u = ctx.input(0);
-  double* m = ctx.xd_mut();
-  for (int k = 0; k < width_; ++k)
-    m[k] = support::three_way(u[k], start_, end_, static_cast<int>(m[k]));
+  for (int k = 0; k < width_; ++k) y[k] = m[k] > 0 ? u[k] - hi_ : (m[k] < 0 ? u[k] - lo_ : 0.0);
 }
 
 }  // namespace blocksim

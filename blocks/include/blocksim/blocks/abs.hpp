@@ -3,20 +3,20 @@
 //   mode +1: y = u,   mode -1: y = -u.
 //
 // The mode per element keeps the branch smooth across trial states; the zero crossing "zero"
-// (g = u) switches it, the initial mode is set from the input in initialize(), and a mode refresh
-// corrects it when u jumps across 0 at another block's event.
+// (g = u) switches it. The modes are PiecewiseBlock's (one switching point lo = hi = 0, ties keep
+// the mode, initially +1, so mode 0 never occurs); see blocksim/blocks/piecewise_block.hpp.
 //
 // | ports   | inputs: u (width); outputs: y (width)                      |
 // | params  | width = 1                                                   |
 // | states  | discrete: mode per element (+1 for u >= 0, -1 for u < 0)    |
 #pragma once
 
-#include "blocksim/block.hpp"
+#include "blocksim/blocks/piecewise_block.hpp"
 #include "blocksim/params.hpp"
 
 namespace blocksim {
 
-class Abs : public Block {
+class Abs : public PiecewiseBlock {
  public:
   static constexpr const char* kType = "Abs";
   static constexpr const char* kDoc = "Absolute value: y = |u|.";
@@ -26,14 +26,6 @@ class Abs : public Block {
   static const ParamTable<Params>& param_table();
   explicit Abs(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
-  void calc_zero_crossings(const Context& ctx, double* g) const override;
-  void on_zero_crossing(int index, bool rising, EventContext& ctx) const override;
-  void initialize(EventContext& ctx) const override;
-  double next_time_event(const Context& ctx) const override;
-  void on_time_event(EventContext& ctx) const override;
-
- private:
-  int width_;
 };
 
 }  // namespace blocksim
