@@ -38,7 +38,10 @@ int Block::add_input(std::string name, int width, bool optional) {
                      "must be >= 1, got " + std::to_string(width) + " (input \"" + name + "\")");
   if (input_index(name) >= 0) throw DiagramError("duplicate input port \"" + name + "\"");
   inputs_.push_back({std::move(name), width, optional});
-  return static_cast<int>(inputs_.size()) - 1;
+  const int index = static_cast<int>(inputs_.size()) - 1;
+  for (auto& o : outputs_)  // Feedthrough::all() means every input, whenever it is declared
+    if (o.reads_all_inputs) o.feedthrough.push_back(index);
+  return index;
 }
 
 int Block::add_output(std::string name, int width, Feedthrough ft) {
@@ -58,7 +61,7 @@ int Block::add_output(std::string name, int width, Feedthrough ft) {
       ports.push_back(p);
     }
   }
-  outputs_.push_back({std::move(name), width, std::move(ports)});
+  outputs_.push_back({std::move(name), width, std::move(ports), ft.is_all()});
   return static_cast<int>(outputs_.size()) - 1;
 }
 

@@ -157,7 +157,7 @@ class Loader {
   // visible to it (the enclosing scope for inline subsystems); `overrides` replace entries of
   // its own parameter table.
   void build(const Json& doc, const std::string& file, const std::string& prefix,
-             const std::string& base_dir, ParameterTable params, const Json& overrides,
+             const std::string& base_dir, DiagramParameters params, const Json& overrides,
              std::vector<std::string> stack, DiagramFile& out, int depth) {
     file_ = file;
     prefix_ = prefix;
@@ -302,7 +302,7 @@ class Loader {
   }
 
   // Evaluates the parameters of a registered type: expressions for numeric kinds.
-  Json evaluate_params(const Json& given, const BlockType& type, ParameterTable& params,
+  Json evaluate_params(const Json& given, const BlockType& type, DiagramParameters& params,
                        const std::string& ptr, bool& ok) {
     Json out = Json::object();
     for (auto it = given.begin(); it != given.end(); ++it) {
@@ -326,7 +326,7 @@ class Loader {
   }
 
   void add_block(const Json& b, const std::string& ptr, const std::string& base_dir,
-                 ParameterTable& params, const std::vector<std::string>& stack, DiagramFile& out,
+                 DiagramParameters& params, const std::vector<std::string>& stack, DiagramFile& out,
                  int depth, std::set<std::string>& failed) {
     if (!b.is_object()) {
       problem(ptr, "a block must be an object with \"name\" and \"type\", got " + kind_of(b), "");
@@ -442,7 +442,7 @@ class Loader {
 
   void add_subsystem(const Json& b, const std::string& ptr, const std::string& who,
                      const std::string& name, const Json& given, const std::string& base_dir,
-                     ParameterTable& params, const std::vector<std::string>& stack,
+                     DiagramParameters& params, const std::vector<std::string>& stack,
                      DiagramFile& out, int depth, std::set<std::string>& failed) {
     failed.insert(name);  // until it is built
     if (depth >= kMaxSubsystemDepth) {
@@ -480,7 +480,7 @@ class Loader {
     }
     std::shared_ptr<const Json> inner_doc;
     std::string inner_file = file_, inner_prefix, inner_dir = base_dir;
-    ParameterTable scope;  // files see only their own table; inline diagrams see ours too
+    DiagramParameters scope;  // files see only their own table; inline diagrams see ours too
     std::vector<std::string> inner_stack = stack;
     if (has_file) {
       if (!b["file"].is_string()) {
@@ -583,7 +583,7 @@ class Loader {
     }
   }
 
-  void read_simulation(const Json& s, ParameterTable& params, SimOptions& o) {
+  void read_simulation(const Json& s, DiagramParameters& params, SimOptions& o) {
     if (!s.is_object()) {
       problem("/simulation", "must be an object", "");
       return;
@@ -635,7 +635,7 @@ void apply_block_overrides(DiagramFile& f, const std::vector<Override>& block_ov
       if (e.subsystem || e.params.is_null())
         throw ParamError(param, "--set on a subsystem or custom block is not supported",
                          "set a diagram parameter instead");
-      ParameterTable table;
+      DiagramParameters table;
       for (auto it = f.parameters.begin(); it != f.parameters.end(); ++it)
         table.define(it.key(), it.value());
       f.diagram.set_params(block, {{param, o.value.is_string() ? table.resolve(o.value) : o.value}},

@@ -58,19 +58,19 @@ void check_parameter_name(const std::string& name) {
                      "choose another name");
 }
 
-void ParameterTable::define(const std::string& name, Json value) {
+void DiagramParameters::define(const std::string& name, Json value) {
   raw_[name] = std::move(value);
   done_.clear();  // values that used the old definition are stale
   failed_.clear();
 }
 
-std::vector<std::string> ParameterTable::names() const {
+std::vector<std::string> DiagramParameters::names() const {
   std::vector<std::string> out;
   for (const auto& kv : raw_) out.push_back(kv.first);
   return out;
 }
 
-Json ParameterTable::value(const std::string& name) {
+Json DiagramParameters::value(const std::string& name) {
   if (auto it = done_.find(name); it != done_.end()) return it->second;
   if (auto it = failed_.find(name); it != failed_.end()) throw it->second;  // once per name
   auto it = raw_.find(name);
@@ -105,7 +105,7 @@ Json ParameterTable::value(const std::string& name) {
   return v;
 }
 
-double ParameterTable::evaluate(const std::string& expression) {
+double DiagramParameters::evaluate(const std::string& expression) {
   if (expression.size() > 10000) throw ParamError("", "expression longer than 10000 characters");
   try {
     mu::Parser p;
@@ -140,7 +140,7 @@ double ParameterTable::evaluate(const std::string& expression) {
   }
 }
 
-Json ParameterTable::resolve(const Json& v) {
+Json DiagramParameters::resolve(const Json& v) {
   if (v.is_string()) {
     const std::string s = v.get<std::string>();
     if (has(s)) return value(s);
@@ -156,7 +156,7 @@ Json ParameterTable::resolve(const Json& v) {
   return v;
 }
 
-Json ParameterTable::evaluated_table() {
+Json DiagramParameters::evaluated_table() {
   Json out = Json::object();
   for (const auto& kv : raw_) out[kv.first] = value(kv.first);
   return out;

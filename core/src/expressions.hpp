@@ -12,7 +12,7 @@ namespace blocksim {
 // Throws ParamError for names that would hide a built-in constant or function (pi, e, sin...).
 void check_parameter_name(const std::string& name);
 
-class ParameterTable {
+class DiagramParameters {
  public:
   // Values: numbers, arrays, or expression strings of other entries.
   void define(const std::string& name, Json value);

@@ -19,7 +19,8 @@ namespace blocksim {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// Which inputs an output depends on at the same instant (direct feedthrough).
+// Which inputs an output depends on at the same instant (direct feedthrough). all() means every
+// input of the block, also those declared after the output.
 class Feedthrough {
  public:
   static Feedthrough all() { return Feedthrough(true, {}); }
@@ -43,7 +44,8 @@ struct InputPort {
 struct OutputPort {
   std::string name;
   int width = 1;
-  std::vector<int> feedthrough;  // input ports this output reads directly
+  std::vector<int> feedthrough;   // input ports this output reads directly
+  bool reads_all_inputs = false;  // Feedthrough::all(): inputs added later are read too
 };
 
 enum class Crossing { Rising = 1, Falling = -1, Either = 0 };
