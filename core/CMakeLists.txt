@@ -10,6 +10,10 @@ add_library(blocksim SHARED
   src/model.cpp
   src/cvode_integrator.cpp
   src/simulator.cpp
+  src/model_eval.cpp
+  src/output_log.cpp
+  src/event_instant.cpp
+  src/run_guards.cpp
   src/result.cpp
   src/expressions.cpp
   src/diagram_loader.cpp

@@ -67,15 +67,6 @@ inline std::string element_name(const char* name, int k, int width) {
   return width == 1 ? std::string(name) : std::string(name) + "[" + std::to_string(k) + "]";
 }
 
-// Sampled blocks (ZeroOrderHold, UnitDelay) read their input at a sample hit. The engine runs all
-// sample hits of an instant in one pass before it re-evaluates outputs, so an input coming from
-// another block sampled at the same instant (ZeroOrderHold -> UnitDelay) still shows its value
-// from before the hit. Such blocks therefore record the hit time and ask for a time event at that
-// instant while their input differs from what they captured, and capture it again; this settles
-// after as many rounds as there are sampled blocks in a chain. A hold whose input keeps changing
-// sits in a loop without delay (an algebraic loop at the hit); kMaxRecaptures stops it.
-inline constexpr double kMaxRecaptures = 100;
-
 // Port widths given as a vector parameter (Mux, Demux): whole numbers in [1, kMaxWidth].
 inline constexpr double kMaxWidth = 1e6;
 inline std::vector<int> parse_widths(const std::vector<double>& widths) {

@@ -185,14 +185,7 @@ void CvodeIntegrator::interpolate(double t, double* out) const {
 }
 
 void CvodeIntegrator::reinit(double t, const double* x) {
-  const SolverStats now = current_counters();
-  carried_.steps += now.steps;
-  carried_.rhs_evals += now.rhs_evals;
-  carried_.jac_evals += now.jac_evals;
-  carried_.root_evals += now.root_evals;
-  carried_.error_test_failures += now.error_test_failures;
-  carried_.nonlinear_iterations += now.nonlinear_iterations;
-  carried_.nonlinear_failures += now.nonlinear_failures;
+  carried_ += current_counters();  // which count no re-initialisations themselves
   ++carried_.reinits;
   std::copy(x, x + n_, N_VGetArrayPointer(BS_Y));
   check(CVodeReInit(mem_, t, BS_Y), "CVodeReInit");
@@ -226,14 +219,7 @@ SolverStats CvodeIntegrator::current_counters() const {
 
 SolverStats CvodeIntegrator::stats() const {
   SolverStats s = current_counters();
-  s.steps += carried_.steps;
-  s.rhs_evals += carried_.rhs_evals;
-  s.jac_evals += carried_.jac_evals;
-  s.root_evals += carried_.root_evals;
-  s.error_test_failures += carried_.error_test_failures;
-  s.nonlinear_iterations += carried_.nonlinear_iterations;
-  s.nonlinear_failures += carried_.nonlinear_failures;
-  s.reinits = carried_.reinits;
+  s += carried_;
   return s;
 }
 

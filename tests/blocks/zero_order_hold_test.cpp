@@ -94,7 +94,8 @@ TEST(ZeroOrderHold, HoldInALoopWithoutDelayStops) {
   EXPECT_THROW_MSG(simulate(d, opt), SolverError,
                    "ZeroOrderHold: the input still changes after 100 re-samplings at the hit at "
                    "t = 0",
-                   "Hint: the hold passes its input through at a hit", "use a UnitDelay");
+                   "Hint: a sampled block that passes its input through at a hit",
+                   "use a UnitDelay");
 }
 
 TEST(ZeroOrderHold, ParameterErrors) {

@@ -1,7 +1,13 @@
-// Zero crossings, time events, sample hits and the chattering guard.
+// Zero crossings, time events, sample hits and the chattering guard. The engine orders the
+// sample hits of one instant: every hit reads its inputs as they are after all hits of the
+// instant, whatever the block order and without ordering code in the blocks (UnitDelay ->
+// UnitDelay, UnitDelay -> ZeroOrderHold, ZeroOrderHold -> a custom block; a custom hold in a
+// loop without delay stops).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
+#include <memory>
 
 #include "blocksim/block.hpp"
 #include "blocksim/diagram.hpp"
@@ -56,17 +62,24 @@ class Relay : public Block {
   }
 };
 
-// Samples its input every `period` into a discrete state: a zero-order hold.
+// Samples its input every `period` into a discrete state: a zero-order hold, or with
+// `accumulate` a discrete accumulator (s += u). No code of its own for the order of hits.
 class Sampler : public Block {
  public:
-  explicit Sampler(double period) {
+  explicit Sampler(double period, bool accumulate = false) : accumulate_(accumulate) {
     add_input("u");
     add_output("y", 1, Feedthrough::none());
     add_discrete_states({0.0});
     add_sample_time(period);
   }
   void calc_output(const Context& ctx, int, double* y) const override { y[0] = ctx.xd()[0]; }
-  void on_sample_hit(int, EventContext& ctx) const override { ctx.xd_mut()[0] = ctx.in(0); }
+  void on_sample_hit(int, EventContext& ctx) const override {
+    double* s = ctx.xd_mut();
+    s[0] = accumulate_ ? s[0] + ctx.in(0) : ctx.in(0);
+  }
+
+ private:
+  bool accumulate_;
 };
 
 }  // namespace
@@ -183,4 +196,95 @@ TEST(Events, ThresholdCrossingLocatedTo1e8) {
   EXPECT_NEAR(r.events[0].t, 1.0, 1e-8);
   EXPECT_NEAR(r.column("hit.t_last").back(), 1.0, 1e-8);
   EXPECT_EQ(r.column("hit.count").back(), 1.0);
+}
+
+namespace {
+
+constexpr double kT = 0.25;  // the common sample time of the SampleOrder tests
+
+SimOptions sample_grid() {
+  SimOptions opt;
+  opt.t_end = 2.0;
+  opt.output_step = kT / 2;
+  return opt;
+}
+
+// k of the last hit at or before t.
+double hits_before(double t) { return std::floor(t / kT); }
+
+// Ramp u -> first -> second, with `second` added to the diagram before or after `first` (so the
+// block order differs, and with it the order in which the engine first samples them).
+Diagram ramp_chain(const std::function<void(Diagram&)>& add_first,
+                   const std::function<void(Diagram&)>& add_second, bool second_first) {
+  Diagram d;
+  d.add("Ramp", "u");
+  if (second_first) add_second(d);
+  add_first(d);
+  if (!second_first) add_second(d);
+  d.connect("u.y", "first.u");
+  d.connect("first.y", "second.u");
+  return d;
+}
+
+}  // namespace
+
+TEST(SampleOrder, ChainsAtOneRateReadTheSettledInputs) {
+  using Add = std::function<void(Diagram&)>;
+  auto unit_delay = [](const char* name, double initial) -> Add {
+    return [=](Diagram& d) {
+      d.add("UnitDelay", name, {{"sample_time", kT}, {"initial", initial}});
+    };
+  };
+  auto hold = [](const char* name) -> Add {
+    return [=](Diagram& d) {
+      d.add("ZeroOrderHold", name, {{"sample_time", kT}, {"initial", 9.0}});
+    };
+  };
+  const Add accumulator = [](Diagram& d) {
+    d.add_block("second", std::make_shared<Sampler>(kT, true), "Accumulator");
+  };
+  struct Case {
+    const char* what;
+    Add first, second;
+    double (*second_y)(double k);  // the second block's output from hit k on
+  };
+  const Case cases[] = {
+      {"UnitDelay -> UnitDelay: two samples late", unit_delay("first", -1.0),
+       unit_delay("second", -2.0),
+       [](double k) { return k < 1   ? -2.0
+                             : k < 2 ? -1.0
+                                     : kT * (k - 2); }},
+      {"UnitDelay -> ZeroOrderHold: the hold shows the delay's new output",
+       unit_delay("first", -1.0), hold("second"),
+       [](double k) { return k < 1 ? -1.0 : kT * (k - 1); }},
+      {"ZeroOrderHold -> a block without ordering code: it adds the hold's new value u(t_k)",
+       hold("first"), accumulator, [](double k) { return kT * k * (k + 1) / 2; }},
+  };
+  for (const Case& c : cases)
+    for (bool second_first : {false, true}) {
+      const Result r = simulate(ramp_chain(c.first, c.second, second_first), sample_grid());
+      const auto y = r.column("second.y");
+      for (std::size_t i = 0; i < r.t.size(); ++i)
+        EXPECT_EQ(y[i], c.second_y(hits_before(r.t[i])))
+            << c.what << (second_first ? " (second block first)" : "") << ", t = " << r.t[i];
+      EXPECT_EQ(r.stats.sample_hits, 18) << c.what;  // 0, 0.25, ..., 2 each: a hit again is none
+      EXPECT_EQ(r.stats.time_events, 0) << c.what;   // the blocks ask for no re-captures
+      EXPECT_TRUE(r.events.empty()) << c.what;
+    }
+}
+
+TEST(SampleOrder, CustomHoldInALoopWithoutDelayStops) {
+  // u = 1 - 2 y with y = hold(u): no settled value at a hit.
+  Diagram d;
+  d.add("Constant", "one");
+  d.add("Gain", "k", {{"k", 2.0}});
+  d.add("Sum", "u", {{"signs", "+-"}});
+  d.add_block("h", std::make_shared<Sampler>(kT), "Sampler");
+  d.connect("one.y", "u.u1");
+  d.connect("k.y", "u.u2");
+  d.connect("u.y", "h.u");
+  d.connect("h.y", "k.u");
+  EXPECT_THROW_MSG(simulate(d, sample_grid()), SolverError, "block \"h\" (type Sampler)",
+                   "Sampler: the input still changes after 100 re-samplings at the hit at t = 0",
+                   "passes its input through at a hit", "use a UnitDelay");
 }

@@ -52,3 +52,23 @@ TEST(Result, StatisticsAreFilled) {
   EXPECT_EQ(r.stats.reinits, 1);
   EXPECT_TRUE(r.ok);
 }
+
+TEST(Result, StatisticsAddUp) {
+  SolverStats a, b;
+  a.steps = 1, a.rhs_evals = 2, a.jac_evals = 3, a.root_evals = 4, a.error_test_failures = 5;
+  a.nonlinear_iterations = 6, a.nonlinear_failures = 7, a.zero_crossings = 8, a.time_events = 9;
+  a.sample_hits = 10, a.reinits = 11;
+  b = a;
+  b += a;
+  EXPECT_EQ(b.steps, 2);
+  EXPECT_EQ(b.rhs_evals, 4);
+  EXPECT_EQ(b.jac_evals, 6);
+  EXPECT_EQ(b.root_evals, 8);
+  EXPECT_EQ(b.error_test_failures, 10);
+  EXPECT_EQ(b.nonlinear_iterations, 12);
+  EXPECT_EQ(b.nonlinear_failures, 14);
+  EXPECT_EQ(b.zero_crossings, 16);
+  EXPECT_EQ(b.time_events, 18);
+  EXPECT_EQ(b.sample_hits, 20);
+  EXPECT_EQ(b.reinits, 22);
+}

@@ -90,7 +90,10 @@ class Block {
   // The time of this block's next pending time event (<= now: due now), or kInfinity.
   virtual double next_time_event(const Context& ctx) const;
   virtual void on_time_event(EventContext& ctx) const;
-  // Called at each hit of sample_times()[sample]: update discrete states from the inputs.
+  // Called at each hit of sample_times()[sample]: update discrete states from the inputs. The
+  // engine orders the hits of one instant: if the inputs change after the hit (a block sampled
+  // later at this instant feeds this one), it restores this block's states and calls it again,
+  // so it must depend only on its states and inputs (change no Work).
   virtual void on_sample_hit(int sample, EventContext& ctx) const;
   // Called once at the start time, in evaluation order, with the inputs computed from the
   // initial states: set modes and discrete states that depend on them.

@@ -20,6 +20,22 @@ struct SolverStats {
   long time_events = 0;
   long sample_hits = 0;
   long reinits = 0;
+
+  // Adds every counter (e.g. the solver's counters to the engine's event counters).
+  SolverStats& operator+=(const SolverStats& o) {
+    steps += o.steps;
+    rhs_evals += o.rhs_evals;
+    jac_evals += o.jac_evals;
+    root_evals += o.root_evals;
+    error_test_failures += o.error_test_failures;
+    nonlinear_iterations += o.nonlinear_iterations;
+    nonlinear_failures += o.nonlinear_failures;
+    zero_crossings += o.zero_crossings;
+    time_events += o.time_events;
+    sample_hits += o.sample_hits;
+    reinits += o.reinits;
+    return *this;
+  }
 };
 
 struct EventRecord {

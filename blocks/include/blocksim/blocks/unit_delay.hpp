@@ -5,13 +5,13 @@
 //
 // At each hit the output takes the value stored at the previous hit, then the input is stored.
 // y never reads u at the same instant (no direct feedthrough), so a UnitDelay breaks algebraic
-// loops. The stored value is u(t_k) as it is after every block's hit at t_k (see "Sampled blocks"
-// in blocks/src/support.hpp), so in a loop it sees the loop's response to its new output.
+// loops. The stored value is u(t_k) as it is after every block's hit at t_k (the engine orders
+// the hits of an instant, see blocksim/simulator.hpp), so in a loop it sees the loop's response
+// to its new output.
 //
 // | ports   | inputs: u (width); outputs: y (width, no feedthrough)                      |
 // | params  | sample_time [s] (> 0, required), offset [s] = 0 (>= 0), initial = 0; width = 1 |
-// | states  | discrete: output (width), stored input (width), time of the last hit,        |
-// |         | re-captures at that hit                                                      |
+// | states  | discrete: output (width), stored input (width)                               |
 #pragma once
 
 #include "blocksim/block.hpp"
@@ -33,8 +33,6 @@ class UnitDelay : public Block {
   explicit UnitDelay(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
   void on_sample_hit(int sample, EventContext& ctx) const override;
-  double next_time_event(const Context& ctx) const override;
-  void on_time_event(EventContext& ctx) const override;
 
  private:
   int width_;

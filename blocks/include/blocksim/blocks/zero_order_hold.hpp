@@ -4,13 +4,13 @@
 //   y(t) = initial  before the first hit.
 //
 // y reads only the held value, so between hits it does not feed through from u; at a hit it takes
-// the value u(t_k), including the new value of another block sampled at the same instant (see
-// "Sampled blocks" in blocks/src/support.hpp). A hold in a loop with no other delay is an
-// algebraic loop at the hits and stops the run; use a UnitDelay there.
+// the value u(t_k), including the new value of another block sampled at the same instant (the
+// engine orders the hits of an instant, see blocksim/simulator.hpp). A hold in a loop with no
+// other delay is an algebraic loop at the hits and stops the run; use a UnitDelay there.
 //
 // | ports   | inputs: u (width); outputs: y (width, no feedthrough)                      |
 // | params  | sample_time [s] (> 0, required), offset [s] = 0 (>= 0), initial = 0; width = 1 |
-// | states  | discrete: held value (width), time of the last hit, re-captures at that hit   |
+// | states  | discrete: held value (width)                                               |
 #pragma once
 
 #include "blocksim/block.hpp"
@@ -32,8 +32,6 @@ class ZeroOrderHold : public Block {
   explicit ZeroOrderHold(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
   void on_sample_hit(int sample, EventContext& ctx) const override;
-  double next_time_event(const Context& ctx) const override;
-  void on_time_event(EventContext& ctx) const override;
 
  private:
   int width_;

@@ -1,0 +1,118 @@
+// Evaluating the model at one (t, x) (internal to the simulator): the buffers of one run and the
+// loops over the schedule, with every pointer resolved up front so that the right-hand side does
+// no look-up, allocation or string work. Errors thrown by a block's methods name the block.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "blocksim/model.hpp"
+#include "run_guards.hpp"
+
+namespace blocksim::sim {
+
+class ModelEval {
+ public:
+  explicit ModelEval(const Model& m);
+  ModelEval(const ModelEval&) = delete;
+  ModelEval& operator=(const ModelEval&) = delete;
+
+  const Model& model() const { return model_; }
+  const FlatBlock& block(int b) const { return model_.blocks()[b]; }
+  // The block of each output in evaluation order (a block with several outputs repeats).
+  std::vector<int> evaluation_order() const;
+
+  void set_frame(double t, const double* state) {
+    frame.t = t;
+    frame.x = const_cast<double*>(state);  // Context exposes it read-only
+  }
+
+  // Evaluates every output in schedule order. `strict`: a non-finite value is an error now;
+  // otherwise it is noted and reported as recoverable (CVODE retries with a smaller step).
+  bool eval_outputs(bool strict) {
+    const EvalStep* current = nullptr;
+    try {  // free unless something throws: no work per block beyond remembering which one
+      for (const EvalStep& e : eval_) {
+        current = &e;
+        e.block->calc_output(*e.ctx, e.port, e.y);
+      }
+    } catch (...) {
+      rethrow_naming(current->flat);
+    }
+    if (all_finite(signals.data(), model_.signal_size())) return true;
+    outputs_not_finite(strict);
+    return false;
+  }
+
+  // dx/dt at the frame (outputs evaluated). 0, or 1 for a non-finite derivative (noted).
+  int eval_derivatives(double* dx) {
+    const DerivStep* current = nullptr;
+    try {
+      for (const DerivStep& d : derivs_) {
+        current = &d;
+        d.block->calc_derivatives(*d.ctx, dx + d.offset);
+      }
+    } catch (...) {
+      rethrow_naming(current->flat);
+    }
+    if (all_finite(dx, model_.num_states())) return 0;
+    derivatives_not_finite(dx);
+    return 1;
+  }
+
+  // Zero-crossing functions at the frame (outputs evaluated), in the model's order.
+  void eval_zero_crossings(double* g);
+
+  // For an event handler of block b: may change the states and sets `changed`.
+  EventContext event_context(int b) { return EventContext(&frame, &block(b).slots, &changed); }
+  const Context& context(int b) const { return contexts_[b]; }
+  Work& work(int b) const { return *work_[b]; }
+
+  // Runs f (an event handler of block b), naming the block in any error it throws.
+  template <class F>
+  void guarded(int b, F&& f) {
+    try {
+      f();
+    } catch (...) {
+      rethrow_naming(b);
+    }
+  }
+  // Inside a catch block: rethrows the exception a method of block b threw, naming the block.
+  // Exceptions that are not blocksim errors (std::runtime_error, std::bad_alloc, a Python
+  // error already converted by the binding) become SolverErrors.
+  [[noreturn]] void rethrow_naming(int b) const;
+
+  Frame frame;
+  std::vector<double> x, tmp, xd, signals;  // tmp: a state interpolated for logging
+  bool changed = false;                     // an event handler changed a state
+  NonFinite nonfinite;
+
+ private:
+  // The schedule with every pointer resolved, so the RHS does no look-ups.
+  struct EvalStep {
+    const Block* block;
+    const Context* ctx;
+    int port;
+    double* y;
+    int width;
+    int flat;  // index in the model, for messages
+  };
+  struct DerivStep {
+    const Block* block;
+    const Context* ctx;
+    int offset;
+    int flat;
+  };
+  void outputs_not_finite(bool strict);
+  void derivatives_not_finite(const double* dx);
+
+  const Model& model_;
+  std::vector<std::unique_ptr<Work>> owned_work_;
+  std::vector<Work*> work_;
+  std::vector<Context> contexts_;
+  std::vector<EvalStep> eval_;
+  std::vector<DerivStep> derivs_;
+};
+
+}  // namespace blocksim::sim
