@@ -159,7 +159,7 @@ bool EventInstant::sample_pass(double t) {
         s.repeats = 0;
       }
       c.hit_t = t;
-      hit(s, c, t);
+      hit(s, c);
       ++c.k;
       ++result_.stats.sample_hits;
       hit_now = true;
@@ -184,14 +184,14 @@ bool EventInstant::sample_pass(double t) {
     restore_states(s);  // as if this were its first hit at this instant, with the new inputs
     for (int i = 0; i < s.num_clocks; ++i) {
       SampleClock& c = samples_[s.first_clock + i];
-      if (c.hit_t == t) hit(s, c, t);
+      if (c.hit_t == t) hit(s, c);
     }
     sampled = true;
   }
   return sampled;
 }
 
-void EventInstant::hit(SampledBlock& s, SampleClock& c, double) {
+void EventInstant::hit(const SampledBlock& s, const SampleClock& c) {
   note_inputs(s);
   EventContext ec = ev_.event_context(s.block);
   const Block& blk = *ev_.block(s.block).block;

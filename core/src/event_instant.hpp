@@ -66,7 +66,7 @@ class EventInstant {
   bool handle_time_events(double t);
   bool time_event_pass(double t);
   bool sample_pass(double t);
-  void hit(SampledBlock& s, SampleClock& c, double t);
+  void hit(const SampledBlock& s, const SampleClock& c);  // one on_sample_hit, then outputs
   void save_states(const SampledBlock& s);
   void restore_states(const SampledBlock& s);
   void note_inputs(const SampledBlock& s);
