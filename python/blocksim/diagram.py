@@ -202,3 +202,8 @@ def _from_core(core, options, info) -> Diagram:
     d.plugins = list(info["plugins"])
     d._document = info["source"]
     return d
+
+
+# The settings in simulate()'s docstring come from the engine's table, like the file format's.
+Diagram.simulate.__doc__ += "\n".join(
+    "        " + line for line in _core.simulation_settings().splitlines()[1:])

@@ -251,3 +251,44 @@ def test_every_setting_of_the_table_is_a_keyword_and_checked_alike():
         d.simulate(1, dt=-0.5)  # the CLI's --sim output_step=-0.5 gives the same message
     with pytest.raises(blocksim.ParamError, match='did you mean "min_event_gap"'):
         d.simulate(1, min_event_gaps=1e-12)
+
+
+def test_set_params_in_place_and_params_with_python_blocks(tmp_path):
+    class Twice(blocksim.Block):
+        def __init__(self):
+            super().__init__()
+            self.add_input("u")
+            self.add_output("y")
+
+        def output(self, ctx, port, y):
+            y[0] = 2 * ctx.u(0)
+
+    d = blocksim.Diagram()
+    d.add("Constant", "c", value=1.0)
+    d.add_block("twice", Twice())
+    d.add("Integrator", "i")
+    d.connect("c.y", "twice.u")
+    d.connect("twice.y", "i.u")
+    assert abs(d.simulate(1, dt=0.5)["i.y"][-1] - 2) < 1e-9
+    # Block parameters on a copy, Python block shared: the original is untouched.
+    assert abs(d.simulate(1, dt=0.5, params={"c.value": 3.0})["i.y"][-1] - 6) < 1e-9
+    assert d.block_params("c")["value"] == [1.0]
+    d.set_params("c", value=0.5)
+    assert abs(d.simulate(1, dt=0.5)["i.y"][-1] - 1) < 1e-9
+    with pytest.raises(blocksim.DiagramError, match="width mismatch"):
+        d.set_params("c", value=[1.0, 2.0])
+    with pytest.raises(blocksim.DiagramError, match="needs a diagram loaded from a file"):
+        d.simulate(1, params={"Kp": 1})
+
+
+def test_params_reevaluate_the_parsed_document_without_reading_the_file(tmp_path):
+    src = json.loads((ROOT / "diagrams" / "dc_motor_pi.json").read_text())
+    path = tmp_path / "dc.json"
+    path.write_text(json.dumps(src))
+    d = blocksim.load(path)
+    base = d.simulate()
+    path.unlink()  # gone: params= must not need it
+    changed = d.simulate(params={"Kp": 2 * src["parameters"]["Kp"]})
+    assert not np.array_equal(changed["motor.y"], base["motor.y"])
+    again = blocksim.load(ROOT / "diagrams" / "dc_motor_pi.json", Kp=2 * src["parameters"]["Kp"])
+    assert np.array_equal(again.simulate()["motor.y"], changed["motor.y"])
