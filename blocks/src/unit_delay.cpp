@@ -6,13 +6,7 @@ namespace blocksim {
 
 // Discrete states: out[0..w), stored[w..2w).
 const ParamTable<UnitDelay::Params>& UnitDelay::param_table() {
-  static const auto t =
-      ParamTable<Params>()
-          .number("sample_time", &Params::sample_time, "s", "sampling period", check::positive())
-          .required()
-          .number("offset", &Params::offset, "s", "time of the first hit", check::nonnegative())
-          .number("initial", &Params::initial, "", "output until the second hit")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+  static const auto t = sampled_param_table("output until the second hit");
   return t;
 }
 

@@ -6,13 +6,7 @@ namespace blocksim {
 
 // Discrete states: held[0..w).
 const ParamTable<ZeroOrderHold::Params>& ZeroOrderHold::param_table() {
-  static const auto t =
-      ParamTable<Params>()
-          .number("sample_time", &Params::sample_time, "s", "sampling period", check::positive())
-          .required()
-          .number("offset", &Params::offset, "s", "time of the first hit", check::nonnegative())
-          .number("initial", &Params::initial, "", "output before the first hit")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+  static const auto t = sampled_param_table("output before the first hit");
   return t;
 }
 

@@ -15,7 +15,7 @@
 #pragma once
 
 #include "blocksim/block.hpp"
-#include "blocksim/params.hpp"
+#include "blocksim/blocks/sampled_params.hpp"
 
 namespace blocksim {
 
@@ -23,12 +23,7 @@ class UnitDelay : public Block {
  public:
   static constexpr const char* kType = "UnitDelay";
   static constexpr const char* kDoc = "Unit delay: y[k] = u[k-1], sampled every sample_time.";
-  struct Params {
-    double sample_time = 0.0;
-    double offset = 0.0;
-    double initial = 0.0;
-    int width = 1;
-  };
+  using Params = SampledParams;
   static const ParamTable<Params>& param_table();
   explicit UnitDelay(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;

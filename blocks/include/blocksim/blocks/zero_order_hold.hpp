@@ -14,7 +14,7 @@
 #pragma once
 
 #include "blocksim/block.hpp"
-#include "blocksim/params.hpp"
+#include "blocksim/blocks/sampled_params.hpp"
 
 namespace blocksim {
 
@@ -22,12 +22,7 @@ class ZeroOrderHold : public Block {
  public:
   static constexpr const char* kType = "ZeroOrderHold";
   static constexpr const char* kDoc = "Zero-order hold: samples u every sample_time and holds it.";
-  struct Params {
-    double sample_time = 0.0;
-    double offset = 0.0;
-    double initial = 0.0;
-    int width = 1;
-  };
+  using Params = SampledParams;
   static const ParamTable<Params>& param_table();
   explicit ZeroOrderHold(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
