@@ -79,6 +79,9 @@ void write_partial(const SolverError& e, const std::string& out, const char* bef
 Json parse_settings(const std::vector<std::string>& sims) {
   Json out = Json::object();
   for (const auto& s : sims) {
+    if (s.find('=') == std::string::npos || s[0] == '=')
+      throw ParamError("--sim", "expected SETTING=VALUE, got \"" + s.substr(0, 60) + "\"",
+                       "blocksim describe --simulation");
     const Override o = parse_override(s);
     if (o.target.find('.') != std::string::npos)
       throw ParamError(o.target, "not a simulation setting", "blocksim describe --simulation");

@@ -80,6 +80,8 @@ def test_sim_settings_from_the_command_line(cli, tmp_path):
     bad = run(cli, "run", str(ROOT / "diagrams" / "dc_motor_pi.json"), "--sim", "output_step=-1")
     assert bad.returncode == 2
     assert 'parameter "output_step": must be >= 0, got -1' in bad.stderr
+    bad = run(cli, "run", str(ROOT / "diagrams" / "dc_motor_pi.json"), "--sim", "rtol")
+    assert bad.returncode == 2 and 'parameter "--sim": expected SETTING=VALUE' in bad.stderr
     bad = run(cli, "run", str(ROOT / "diagrams" / "dc_motor_pi.json"), "--t-end", "-1")
     assert bad.returncode == 2 and "must be > t_start" in bad.stderr
 
