@@ -24,6 +24,7 @@ add_library(blocksim SHARED
   src/diagram_saver.cpp
   src/describe.cpp
   src/plugin.cpp
+  src/rebind.cpp
 )
 add_library(blocksim::blocksim ALIAS blocksim)
 target_include_directories(blocksim PUBLIC

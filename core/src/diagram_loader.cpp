@@ -257,9 +257,12 @@ class Loader {
       problem("/blocks", "must be an array, got " + kind_of(doc["blocks"]), "");
     } else {
       const Json& blocks = doc["blocks"];
-      for (std::size_t i = 0; i < blocks.size(); ++i)
+      for (std::size_t i = 0; i < blocks.size(); ++i) {
+        if (depth == 0) params.begin_uses();
         add_block(blocks[i], "/blocks/" + std::to_string(i), base_dir, params, stack, out, depth,
                   failed);
+        if (depth == 0) record_uses(blocks[i], params, out);
+      }
     }
     if (doc.contains("connections")) {
       const Json& cs = doc["connections"];
@@ -270,7 +273,11 @@ class Loader {
           add_connection(cs[k], "/connections/" + std::to_string(k), out.diagram, failed);
       }
     }
-    if (doc.contains("simulation")) read_simulation(doc["simulation"], params, out.options);
+    if (doc.contains("simulation")) {
+      if (depth == 0) params.begin_uses();
+      read_simulation(doc["simulation"], params, out.options);
+      if (depth == 0) out.parameter_uses["simulation"] = params.end_uses();
+    }
     if (depth == 0) check_simulation(doc, out.options);
     if (doc.contains("log")) {
       const Json& log = doc["log"];
@@ -288,6 +295,16 @@ class Loader {
   }
 
  private:
+  // What top-level block `b` used of the parameters (DiagramFile::parameter_uses). An inline
+  // subsystem sees the whole scope, so it counts as using every entry.
+  static void record_uses(const Json& b, DiagramParameters& params, DiagramFile& out) {
+    std::set<std::string> uses = params.end_uses();
+    if (!b.is_object() || !b.contains("name") || !b["name"].is_string()) return;
+    if (b.contains("diagram"))
+      for (const auto& n : params.names()) uses.insert(n);
+    out.parameter_uses[b["name"].get<std::string>()] = std::move(uses);
+  }
+
   // A problem at a JSON pointer of the current document.
   void problem(const std::string& pointer, const std::string& what, const std::string& hint) {
     const std::string full = prefix_ + pointer;
@@ -306,17 +323,8 @@ class Loader {
                        const std::string& ptr, bool& ok) {
     Json out = Json::object();
     for (auto it = given.begin(); it != given.end(); ++it) {
-      const ParamSpec* spec = nullptr;
-      for (const auto& s : type.params)
-        if (s.name == it.key()) spec = &s;
-      const bool numeric =
-          spec && spec->kind != ParamKind::String && spec->kind != ParamKind::Boolean;
-      if (!numeric) {
-        out[it.key()] = it.value();
-        continue;
-      }
       try {
-        out[it.key()] = params.resolve(it.value());
+        out[it.key()] = evaluate_param(it.value(), type.find(it.key()), params);
       } catch (const Error& e) {
         problem(ptr + "/" + token(it.key()), e.detail(), e.hint());
         ok = false;
@@ -676,6 +684,8 @@ DiagramFile finish(std::shared_ptr<const Json> source, const std::string& origin
   auto& problems = session.problems;
   DiagramFile out;
   out.path = path;
+  out.origin = origin;
+  out.base_dir = base_dir;
   out.source = std::move(source);
   Loader loader(session);
   const std::string self = path.empty() ? "" : canonical(path);

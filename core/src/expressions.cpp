@@ -62,6 +62,7 @@ void DiagramParameters::define(const std::string& name, Json value) {
   raw_[name] = std::move(value);
   done_.clear();  // values that used the old definition are stale
   failed_.clear();
+  deps_.clear();
 }
 
 std::vector<std::string> DiagramParameters::names() const {
@@ -70,8 +71,26 @@ std::vector<std::string> DiagramParameters::names() const {
   return out;
 }
 
+void DiagramParameters::note_use(const std::string& name) {
+  if (uses_.empty()) return;
+  uses_.back().insert(name);
+  if (auto d = deps_.find(name); d != deps_.end())
+    uses_.back().insert(d->second.begin(), d->second.end());
+}
+
+std::set<std::string> DiagramParameters::end_uses() {
+  std::set<std::string> out = std::move(uses_.back());
+  uses_.pop_back();
+  if (!uses_.empty()) uses_.back().insert(out.begin(), out.end());
+  return out;
+}
+
 Json DiagramParameters::value(const std::string& name) {
-  if (auto it = done_.find(name); it != done_.end()) return it->second;
+  if (auto it = done_.find(name); it != done_.end()) {
+    note_use(name);
+    return it->second;
+  }
+  note_use(name);
   if (auto it = failed_.find(name); it != failed_.end()) throw it->second;  // once per name
   auto it = raw_.find(name);
   if (it == raw_.end())
@@ -84,10 +103,12 @@ Json DiagramParameters::value(const std::string& name) {
                      "define some of them as numbers");
   busy_[name] = true;
   ++depth_;
+  begin_uses();  // what this entry uses, kept so that later look-ups report it too
   Json v;
   try {
     v = resolve(it->second);
   } catch (const ParamError& e) {
+    end_uses();
     busy_[name] = false;
     --depth_;
     // Remembered, so a long broken chain costs linear time: every later look-up of a name on
@@ -95,10 +116,12 @@ Json DiagramParameters::value(const std::string& name) {
     failed_.emplace(name, e);
     throw;
   } catch (...) {
+    end_uses();
     busy_[name] = false;
     --depth_;
     throw;
   }
+  deps_[name] = end_uses();
   busy_[name] = false;
   --depth_;
   done_[name] = v;
@@ -154,6 +177,11 @@ Json DiagramParameters::resolve(const Json& v) {
     return out;
   }
   return v;
+}
+
+Json evaluate_param(const Json& given, const ParamSpec* spec, DiagramParameters& params) {
+  const bool numeric = spec && spec->kind != ParamKind::String && spec->kind != ParamKind::Boolean;
+  return numeric ? params.resolve(given) : given;
 }
 
 Json DiagramParameters::evaluated_table() {

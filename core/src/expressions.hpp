@@ -3,7 +3,9 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "blocksim/params.hpp"
 
@@ -28,12 +30,25 @@ class DiagramParameters {
   Json resolve(const Json& v);
   Json evaluated_table();
 
+  // Records the entries that evaluations use, directly or through other entries, from
+  // begin_uses() to end_uses() (what a block's parameters depend on: rebind.hpp).
+  void begin_uses() { uses_.emplace_back(); }
+  std::set<std::string> end_uses();
+
  private:
+  void note_use(const std::string& name);
+
   std::map<std::string, Json> raw_, done_;
   std::map<std::string, ParamError> failed_;
   static constexpr int kMaxDependencyDepth = 256;  // value() recurses along a dependency chain
   std::map<std::string, bool> busy_;
   int depth_ = 0;
+  std::map<std::string, std::set<std::string>> deps_;  // entry -> entries it used
+  std::vector<std::set<std::string>> uses_;            // open recordings
 };
+
+// A block parameter's value as given in a file, evaluated: numeric kinds through the table;
+// strings, booleans and names the block does not have (its table rejects them) as they are.
+Json evaluate_param(const Json& given, const ParamSpec* spec, DiagramParameters& params);
 
 }  // namespace blocksim

@@ -323,6 +323,49 @@ void Model::build_indices() {
     signal_index_.emplace(aliases_[i].name, signals_.size() + i);
 }
 
+namespace {
+
+bool same_interface(const Block& a, const Block& b) {
+  const auto& ai = a.inputs();
+  const auto& bi = b.inputs();
+  const auto& ao = a.outputs();
+  const auto& bo = b.outputs();
+  if (ai.size() != bi.size() || ao.size() != bo.size()) return false;
+  for (std::size_t i = 0; i < ai.size(); ++i)
+    if (ai[i].name != bi[i].name || ai[i].width != bi[i].width || ai[i].optional != bi[i].optional)
+      return false;
+  for (std::size_t i = 0; i < ao.size(); ++i)
+    if (ao[i].name != bo[i].name || ao[i].width != bo[i].width ||
+        ao[i].feedthrough != bo[i].feedthrough || ao[i].reads_all_inputs != bo[i].reads_all_inputs)
+      return false;
+  const auto& az = a.zero_crossings();
+  const auto& bz = b.zero_crossings();
+  if (az.size() != bz.size()) return false;
+  for (std::size_t i = 0; i < az.size(); ++i)
+    if (az[i].name != bz[i].name || az[i].direction != bz[i].direction) return false;
+  const auto& as = a.sample_times();
+  const auto& bs = b.sample_times();
+  if (as.size() != bs.size()) return false;
+  for (std::size_t i = 0; i < as.size(); ++i)
+    if (as[i].period != bs[i].period || as[i].offset != bs[i].offset) return false;
+  return a.num_states() == b.num_states() && a.num_discrete_states() == b.num_discrete_states() &&
+         a.wants_step_hook() == b.wants_step_hook() && a.max_step() == b.max_step();
+}
+
+}  // namespace
+
+std::shared_ptr<const Model> Model::with_blocks(
+    const std::vector<std::pair<int, std::shared_ptr<const Block>>>& replacements) const {
+  for (const auto& [index, block] : replacements)
+    if (index < 0 || index >= static_cast<int>(blocks_.size()) || !block ||
+        !same_interface(*blocks_[static_cast<std::size_t>(index)].block, *block))
+      return nullptr;
+  auto copy = std::make_shared<Model>(*this);
+  for (const auto& [index, block] : replacements)
+    copy->blocks_[static_cast<std::size_t>(index)].block = block;
+  return copy;
+}
+
 std::vector<double> Model::initial_states() const {
   std::vector<double> x;
   for (const auto& fb : blocks_)

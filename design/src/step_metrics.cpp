@@ -20,7 +20,8 @@ constexpr int kDensePoints = 65;
 
 // The signal at every point StepInfo samples it (the start, every accepted step, both sides of
 // every event), so that the extremes StepInfo found can be bracketed by their neighbours. The
-// samples go to a buffer owned by measure_step; the block is private to one run.
+// samples go to a buffer owned by one measurement: StepProbe::measure swaps a fresh sampler into
+// the model it runs, so concurrent measurements of one model keep their samples apart.
 class StepSampler : public Block {
  public:
   struct Samples {
@@ -32,6 +33,7 @@ class StepSampler : public Block {
   }
   void calc_output(const Context&, int, double*) const override {}
   void on_step_accepted(const Context& ctx, Work&) const override {
+    if (!out_) return;  // the placeholder in the diagram, replaced for each measurement
     out_->t.push_back(ctx.time());
     out_->u.push_back(ctx.in(0));
   }
@@ -151,11 +153,10 @@ const ParamTable<StepSpec>& StepSpec::table() {
   return t;
 }
 
-StepMetrics measure_step(const Diagram& diagram, const SimOptions& options,
-                         const std::string& signal, const StepSpec& spec, Result* result) {
-  const std::string sig = diagram.port_name(diagram.output_ref(signal), true);
+StepProbe::StepProbe(Diagram& g, const std::vector<std::string>& signals, const StepSpec& spec)
+    : spec_(spec) {
   const std::string dsig =
-      spec.derivative.empty() ? "" : diagram.port_name(diagram.output_ref(spec.derivative), true);
+      spec.derivative.empty() ? "" : g.port_name(g.output_ref(spec.derivative), true);
   const Json params = block_params("StepInfo", {{"final", spec.final_value},
                                                 {"initial", spec.initial_value},
                                                 {"t_step", spec.t_step},
@@ -163,96 +164,137 @@ StepMetrics measure_step(const Diagram& diagram, const SimOptions& options,
                                                 {"band_5", spec.band_5},
                                                 {"rise_low", spec.rise_low},
                                                 {"rise_high", spec.rise_high}});
-  // The copy shares the blocks (Block objects are immutable; runs keep their state apart).
-  Diagram g = diagram;
-  const std::string name = unique_name(g, "stepinfo");
-  g.add("StepInfo", name, params);
-  g.connect(sig, name + ".u");
-  if (!dsig.empty()) g.connect(dsig, name + ".u_dot");
-  auto samples = std::make_shared<StepSampler::Samples>();
-  if (dsig.empty()) {
-    const std::string sampler = unique_name(g, "stepinfo_samples");
-    g.add_block(sampler, std::make_shared<StepSampler>(samples), "StepSampler");
-    g.connect(sig, sampler + ".u");
+  for (const auto& signal : signals) {
+    Probe p;
+    p.signal = g.port_name(g.output_ref(signal), true);
+    p.info = unique_name(g, "stepinfo");
+    g.add("StepInfo", p.info, params);
+    g.connect(p.signal, p.info + ".u");
+    if (!dsig.empty()) {
+      g.connect(dsig, p.info + ".u_dot");
+    } else {
+      p.sampler = unique_name(g, "stepinfo_samples");
+      g.add_block(p.sampler, std::make_shared<StepSampler>(nullptr), "StepSampler");
+      g.connect(p.signal, p.sampler + ".u");
+    }
+    probes_.push_back(std::move(p));
   }
+}
+
+std::vector<StepMetrics> StepProbe::measure(const Model& base, const SimOptions& options,
+                                            Result* result) const {
+  // Fresh samplers for this measurement, in a copy of the model that shares everything else.
+  std::vector<std::shared_ptr<StepSampler::Samples>> samples(probes_.size());
+  std::vector<std::pair<int, std::shared_ptr<const Block>>> samplers;
+  for (std::size_t k = 0; k < probes_.size(); ++k)
+    if (!probes_[k].sampler.empty()) {
+      samples[k] = std::make_shared<StepSampler::Samples>();
+      samplers.emplace_back(base.find_block(probes_[k].sampler),
+                            std::make_shared<StepSampler>(samples[k]));
+    }
+  std::shared_ptr<const Model> own = samplers.empty() ? nullptr : base.with_blocks(samplers);
+  const Model& model = own ? *own : base;
+
   SimOptions o = options;
-  if (!o.log.empty()) {
-    o.log.push_back(sig);
-    o.log.push_back(name);
-  }
-  // Both runs compile the same model and StepInfo's step hook puts CVODE in one-step mode, where
+  if (!o.log.empty())
+    for (const auto& p : probes_) {
+      o.log.push_back(p.signal);
+      o.log.push_back(p.info);
+    }
+  // Both runs use the same model and StepInfo's step hook puts CVODE in one-step mode, where
   // the output grid does not change the steps: the second run retraces the first exactly.
-  const Model model(g);
   Result r = simulate(model, o);
-  auto last = [&](const char* port) { return r.column(name + "." + port).back(); };
-  StepMetrics m;
-  m.runs = 1;
-  m.overshoot = last("overshoot");
-  m.peak = last("peak");
-  m.t_peak = last("t_peak");
-  m.rise_time = last("rise_time");
-  m.settling_2 = last("settling_2");
-  m.settling_5 = last("settling_5");
-  m.undershoot = last("undershoot");
-  m.steady_error = last("steady_error");
+  const StepSpec& spec = spec_;
   const double size = std::fabs(spec.final_value - spec.initial_value);
   const double s = spec.final_value >= spec.initial_value ? 1.0 : -1.0;
-  m.settled_2 = std::fabs(m.steady_error) <= spec.band_2 * size;
-  m.settled_5 = std::fabs(m.steady_error) <= spec.band_5 * size;
-  m.final_value = spec.final_value;
-  m.initial_value = spec.initial_value;
-  m.t_step = spec.t_step;
-  m.t_end = r.t.back();
-
-  // Without a derivative: the sampled extremes inside the run, refined on the dense output.
-  if (dsig.empty()) {
-    const Bracket peak = bracket_extreme(*samples, s, spec.t_step);
-    const Bracket trough =
-        m.undershoot > 0 ? bracket_extreme(*samples, -s, spec.t_step) : Bracket{};
-    if (peak.ok || trough.ok) {
-      SimOptions o2 = options;
-      o2.log = {sig};
-      o2.output_step = 0;
-      o2.output_times.clear();
-      o2.log_steps = false;
-      o2.log_events = false;
-      if (peak.ok) add_grid(o2.output_times, peak);
-      if (trough.ok) add_grid(o2.output_times, trough);
-      // The run stops at the first step past the last bracket: progress() flags it after that
-      // step is logged, and the interrupt check at the start of the next step throws Interrupted
-      // with everything logged so far. Neither callback changes the steps.
-      const double t_last =
-          std::max(peak.ok ? peak.hi : -kInfinity, trough.ok ? trough.hi : -kInfinity);
-      bool past = false;
-      o2.progress = [&past, t_last](double t) { past = past || t >= t_last; };
-      o2.interrupt = [&past, user = options.interrupt] { return past || (user && user()); };
-      samples->t.clear();
-      samples->u.clear();
-      Result dense;
-      try {
-        dense = simulate(model, o2);
-      } catch (const Interrupted& e) {
-        if (!past || !e.partial_result()) throw;  // the caller's interrupt
-        dense = *e.partial_result();
+  std::vector<StepMetrics> out(probes_.size());
+  std::vector<Bracket> peaks(probes_.size()), troughs(probes_.size());
+  SimOptions o2 = options;
+  o2.log.clear();
+  o2.output_step = 0;
+  o2.output_times.clear();
+  o2.log_steps = false;
+  o2.log_events = false;
+  double t_last = -kInfinity;
+  for (std::size_t k = 0; k < probes_.size(); ++k) {
+    const std::string& name = probes_[k].info;
+    auto last = [&](const char* port) { return r.column(name + "." + port).back(); };
+    StepMetrics& m = out[k];
+    m.runs = 1;
+    m.overshoot = last("overshoot");
+    m.peak = last("peak");
+    m.t_peak = last("t_peak");
+    m.rise_time = last("rise_time");
+    m.settling_2 = last("settling_2");
+    m.settling_5 = last("settling_5");
+    m.undershoot = last("undershoot");
+    m.steady_error = last("steady_error");
+    m.settled_2 = std::fabs(m.steady_error) <= spec.band_2 * size;
+    m.settled_5 = std::fabs(m.steady_error) <= spec.band_5 * size;
+    m.final_value = spec.final_value;
+    m.initial_value = spec.initial_value;
+    m.t_step = spec.t_step;
+    m.t_end = r.t.back();
+    // Without a derivative: the sampled extremes inside the run, refined on the dense output.
+    if (!samples[k]) continue;
+    peaks[k] = bracket_extreme(*samples[k], s, spec.t_step);
+    troughs[k] = m.undershoot > 0 ? bracket_extreme(*samples[k], -s, spec.t_step) : Bracket{};
+    for (const Bracket* b : {&peaks[k], &troughs[k]})
+      if (b->ok) {
+        add_grid(o2.output_times, *b);
+        t_last = std::max(t_last, b->hi);
+        if (std::find(o2.log.begin(), o2.log.end(), probes_[k].signal) == o2.log.end())
+          o2.log.push_back(probes_[k].signal);
       }
-      m.runs = 2;
-      std::vector<double> t, u;
-      if (peak.ok) {
-        slice(dense, sig, peak.lo, peak.hi, t, u);
+  }
+  if (!o2.output_times.empty()) {
+    std::sort(o2.output_times.begin(), o2.output_times.end());
+    // The run stops at the first step past the last bracket: progress() flags it after that
+    // step is logged, and the interrupt check at the start of the next step throws Interrupted
+    // with everything logged so far. Neither callback changes the steps.
+    bool past = false;
+    o2.progress = [&past, t_last](double t) { past = past || t >= t_last; };
+    o2.interrupt = [&past, user = options.interrupt] { return past || (user && user()); };
+    for (auto& smp : samples)
+      if (smp) {
+        smp->t.clear();
+        smp->u.clear();
+      }
+    Result dense;
+    try {
+      dense = simulate(model, o2);
+    } catch (const Interrupted& e) {
+      if (!past || !e.partial_result()) throw;  // the caller's interrupt
+      dense = *e.partial_result();
+    }
+    std::vector<double> t, u;
+    for (std::size_t k = 0; k < probes_.size(); ++k) {
+      StepMetrics& m = out[k];
+      if (peaks[k].ok) {
+        slice(dense, probes_[k].signal, peaks[k].lo, peaks[k].hi, t, u);
         const Extreme e = refine_extreme(t, u, s);
         m.peak = e.u;
         m.t_peak = e.t - spec.t_step;
         m.overshoot = std::max(0.0, s * (m.peak - spec.final_value)) / size;
       }
-      if (trough.ok) {
-        slice(dense, sig, trough.lo, trough.hi, t, u);
+      if (troughs[k].ok) {
+        slice(dense, probes_[k].signal, troughs[k].lo, troughs[k].hi, t, u);
         const Extreme e = refine_extreme(t, u, -s);
         m.undershoot = std::max(0.0, s * (spec.initial_value - e.u)) / size;
       }
+      if (peaks[k].ok || troughs[k].ok) m.runs = 2;
     }
   }
   if (result) *result = std::move(r);
-  return m;
+  return out;
+}
+
+StepMetrics measure_step(const Diagram& diagram, const SimOptions& options,
+                         const std::string& signal, const StepSpec& spec, Result* result) {
+  Diagram g = diagram;  // the copy shares the blocks (immutable; runs keep their state apart)
+  const StepProbe probe(g, {signal}, spec);
+  const Model model(g);
+  return probe.measure(model, options, result).front();
 }
 
 StepMetrics measure_step(const DiagramFile& f, const std::string& signal, const StepSpec& spec,

@@ -3,7 +3,9 @@
 // and saved back so that load -> save -> load simulates identically.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -52,11 +54,17 @@ struct DiagramFile {
   std::vector<std::string> plugins;  // as resolved paths
   Json metadata;                     // free data the engine ignores (layout, authors...)
   std::string path;                  // "" when loaded from a JSON value
+  std::string origin;                // what messages call the document (the path, or "<dict>")
+  std::string base_dir;              // where its relative "file" references resolve from
   // With PluginPolicy::Never: what could not be checked without loading plugins.
   std::vector<std::string> unchecked;
   // The top document as parsed: load_diagram_json(*source, path, ...) with other overrides
   // re-evaluates the parameters without reading the file again.
   std::shared_ptr<const Json> source;
+  // The diagram parameters that each top-level block's parameters use, directly or through
+  // other parameters, by block name ("simulation": the settings). What a parameter sweep has to
+  // evaluate again (rebind.hpp).
+  std::map<std::string, std::set<std::string>> parameter_uses;
   // `diagram` compiled at load (that is how unconnected inputs and algebraic loops are found);
   // simulate it rather than compiling again. Null when blocks were left unchecked; stale once
   // `diagram` is changed (set_params, connect...): then compile anew.

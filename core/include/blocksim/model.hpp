@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "blocksim/block.hpp"
@@ -56,6 +57,13 @@ class Model {
   int signal_size() const { return signal_size_; }
   std::vector<double> initial_states() const;
   std::vector<double> initial_discrete_states() const;
+
+  // A copy in which blocks (by index) are replaced by blocks of the same interface (ports and
+  // their widths and feedthrough, state counts, zero crossings, sample times, step hook, step
+  // limit): a parameter change that keeps the structure, without compiling again. nullptr when
+  // a replacement's interface differs (then compile the changed diagram).
+  std::shared_ptr<const Model> with_blocks(
+      const std::vector<std::pair<int, std::shared_ptr<const Block>>>& replacements) const;
 
   // Blocks (indices) that have states / zero crossings / a step hook: the loops of the RHS.
   const std::vector<int>& state_blocks() const { return state_blocks_; }

@@ -26,6 +26,12 @@ struct BlockType {
   std::function<std::shared_ptr<Block>(const Json&)> create;
   // Parameters as the canonical JSON object (defaults filled in) for saving.
   std::function<Json(const Json&)> normalize;
+  // The parameter called `param`, or nullptr.
+  const ParamSpec* find(const std::string& param) const {
+    for (const auto& s : params)
+      if (s.name == param) return &s;
+    return nullptr;
+  }
 };
 
 class Registry {

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/params.hpp"
@@ -48,10 +49,34 @@ struct StepSpec {
   static const ParamTable<StepSpec>& table();
 };
 
-// Simulates a copy of `diagram` with a StepInfo block on `signal` (and `spec.derivative` on its
-// u_dot) and returns its outputs at the end, peaks refined as above. `signal` is also logged
-// (when options.log is not empty); the first run's Result goes to `result` when given. Throws
-// DiagramError for unknown signals, ParamError for bad specs, SolverError when a run fails.
+// Step measurement split for repeated runs (ensembles): attach StepInfo blocks to a diagram
+// once, compile it (perhaps again with other parameters), then measure any number of models,
+// concurrently if need be.
+class StepProbe {
+ public:
+  // Adds a StepInfo block on each signal (and `spec.derivative` on its u_dot; without one, a
+  // sampler of the signal) to `diagram`. Throws DiagramError for unknown signals, ParamError for
+  // bad specs.
+  StepProbe(Diagram& diagram, const std::vector<std::string>& signals, const StepSpec& spec);
+  // Runs `model` (compiled from the diagram after the probe was attached) once, or twice to
+  // refine sampled extremes, and returns the metrics of each signal. The signals and the StepInfo
+  // blocks are added to options.log when it is not empty; the first run's Result goes to
+  // `result` when given. Throws SolverError when a run fails.
+  std::vector<StepMetrics> measure(const Model& model, const SimOptions& options,
+                                   Result* result = nullptr) const;
+
+ private:
+  struct Probe {
+    std::string signal, info, sampler;  // sampler: "" with a derivative
+  };
+  std::vector<Probe> probes_;
+  StepSpec spec_;
+};
+
+// Simulates a copy of `diagram` with a StepProbe on `signal` and returns its metrics. `signal`
+// is also logged (when options.log is not empty); the first run's Result goes to `result` when
+// given. Throws DiagramError for unknown signals, ParamError for bad specs, SolverError when a
+// run fails.
 StepMetrics measure_step(const Diagram& diagram, const SimOptions& options,
                          const std::string& signal, const StepSpec& spec, Result* result = nullptr);
 StepMetrics measure_step(const DiagramFile& f, const std::string& signal, const StepSpec& spec,
