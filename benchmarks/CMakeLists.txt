@@ -10,3 +10,10 @@ if(TARGET test_good_plugin)  # the plugin side of the comparison comes from test
   add_dependencies(bench_custom_block test_good_plugin)
   target_compile_definitions(bench_custom_block PRIVATE TEST_GOOD_PLUGIN="$<TARGET_FILE:test_good_plugin>")
 endif()
+
+# B3: the ensemble against the same runs written directly on CVODE (serial and 2 threads).
+add_executable(bench_ensemble ensemble_bench.cpp handwritten_dc_motor.cpp)
+target_link_libraries(bench_ensemble PRIVATE blocksim blocksim_ensemble SUNDIALS::cvode
+                      SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+                      blocksim_warnings)
+target_compile_definitions(bench_ensemble PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -8,10 +8,14 @@ namespace handwritten {
 struct Output {
   std::vector<double> t, angle;
   long steps = 0, rhs_evals = 0;
+  double peak = 0;  // the largest angle (with find_peak: located as a zero of the speed)
 };
 
 // Same problem and settings as the engine benchmark: BDF, Newton, dense LU with CVODE's
 // difference-quotient Jacobian, rtol 1e-6, atol 1e-9, t in [0, t_end], output every dt.
 Output run_dc_motor(double t_end, double dt);
+// The same with gain kp and, with find_peak, CVODE's root finder on the speed (falling zeros
+// are the maxima of the angle), as the ensemble benchmark (B3) measures the overshoot.
+Output run_dc_motor(double t_end, double dt, double kp, bool find_peak);
 
 }  // namespace handwritten

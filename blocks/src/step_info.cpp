@@ -118,6 +118,7 @@ StepInfo::StepInfo(const Params& p) : p_(p) {
   add_zero_crossing("band_5");
   add_zero_crossing("extremum");
   request_step_hook();
+  declare_observer();  // its events record what it saw; the solver goes on after them
 }
 
 std::unique_ptr<Work> StepInfo::make_work() const { return std::make_unique<StepInfoWork>(); }

@@ -133,6 +133,7 @@ bool EventInstant::time_event_pass(double t) {
     const Block& blk = *ev_.block(b).block;
     if (!due(blk.next_time_event(ev_.context(b)), t)) continue;
     EventContext ec = ev_.event_context(b);
+    ev_.note_handler(b);
     ev_.guarded(b, [&] { blk.on_time_event(ec); });
     mark_handled(b, handled_);
     ++result_.stats.time_events;
@@ -195,6 +196,7 @@ void EventInstant::hit(const SampledBlock& s, const SampleClock& c) {
   note_inputs(s);
   EventContext ec = ev_.event_context(s.block);
   const Block& blk = *ev_.block(s.block).block;
+  ev_.note_handler(s.block);
   ev_.guarded(s.block, [&] { blk.on_sample_hit(c.sample, ec); });
   mark_handled(s.block, handled_);
   last_timed_ = s.block;
@@ -242,6 +244,7 @@ void EventInstant::fire_crossing(double t, std::size_t i, bool rising, std::vect
   const int b = zc_owner_[i].first, z = zc_owner_[i].second;  // (lambdas cannot capture
   const FlatBlock& fb = ev_.block(b);                         // structured bindings)
   EventContext ec = ev_.event_context(b);
+  ev_.note_handler(b);
   ev_.guarded(b, [&] { fb.block->on_zero_crossing(z, rising, ec); });
   mark_handled(b, marks);
   ++result_.stats.zero_crossings;

@@ -175,6 +175,42 @@ std::string in_name(const std::vector<FlatBlock>& blocks, int b, int p) {
   return blocks[b].path + "." + blocks[b].block->inputs()[p].name;
 }
 
+// Model::quiet_events for every block.
+std::vector<char> quiet_blocks(const std::vector<FlatBlock>& blocks,
+                               const std::vector<OutputEval>& schedule, std::size_t num_signals,
+                               const std::vector<std::vector<std::optional<FlatPort>>>& drivers,
+                               const std::vector<std::vector<int>>& node_of) {
+  const int nb = static_cast<int>(blocks.size());
+  // Whether a signal reaches a block with continuous states or zero crossings: its readers'
+  // dynamics, or through their feedthrough their outputs' reach (later in the schedule, so
+  // known when the schedule is walked backwards).
+  std::vector<std::vector<std::pair<int, int>>> readers(num_signals);  // (block, input)
+  for (int b = 0; b < nb; ++b)
+    for (std::size_t q = 0; q < drivers[b].size(); ++q)
+      if (const auto& d = drivers[b][q]) readers[node_of[d->block][d->port]].push_back({b, int(q)});
+  std::vector<char> reaches(num_signals, 0);
+  for (auto it = schedule.rbegin(); it != schedule.rend(); ++it) {
+    const int node = node_of[it->block][it->port];
+    for (auto [c, q] : readers[node]) {
+      const Block& blk = *blocks[c].block;
+      bool r = blk.num_states() > 0 || !blk.zero_crossings().empty();
+      for (std::size_t p = 0; !r && p < blk.outputs().size(); ++p) {
+        const auto& ft = blk.outputs()[p].feedthrough;
+        r = reaches[node_of[c][p]] && std::find(ft.begin(), ft.end(), q) != ft.end();
+      }
+      if (r) reaches[node] = 1;
+    }
+  }
+  std::vector<char> out(blocks.size(), 0);
+  for (int b = 0; b < nb; ++b) {
+    const Block& blk = *blocks[b].block;
+    bool quiet = blk.observer() && blk.num_states() == 0;
+    for (int node : node_of[b]) quiet = quiet && !reaches[node];
+    out[b] = quiet ? 1 : 0;
+  }
+  return out;
+}
+
 }  // namespace
 
 Model::Model(const Diagram& diagram) {
@@ -271,7 +307,10 @@ Model::Model(const Diagram& diagram) {
     aliases_.push_back(std::move(s));
   }
   build_indices();
-  if (static_cast<int>(schedule_.size()) == nn) return;
+  if (static_cast<int>(schedule_.size()) == nn) {
+    quiet_ = quiet_blocks(blocks_, schedule_, signals_.size(), f.drivers, node_of);
+    return;
+  }
 
   // An algebraic loop: walk predecessors among the unscheduled nodes until one repeats.
   std::vector<std::pair<int, int>> pred(nn, {-1, -1});  // (from node, via input)
@@ -349,7 +388,8 @@ bool same_interface(const Block& a, const Block& b) {
   for (std::size_t i = 0; i < as.size(); ++i)
     if (as[i].period != bs[i].period || as[i].offset != bs[i].offset) return false;
   return a.num_states() == b.num_states() && a.num_discrete_states() == b.num_discrete_states() &&
-         a.wants_step_hook() == b.wants_step_hook() && a.max_step() == b.max_step();
+         a.wants_step_hook() == b.wants_step_hook() && a.max_step() == b.max_step() &&
+         a.observer() == b.observer();
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <new>
 
 #include "blocksim/errors.hpp"
@@ -33,6 +34,43 @@ ModelEval::ModelEval(const Model& m) : model_(m) {
   }
   for (int b : m.state_blocks())
     derivs_.push_back({m.blocks()[b].block.get(), &contexts_[b], m.blocks()[b].slots.x_offset, b});
+  const auto rhs = needed_outputs(m, [](const Block& b) { return b.num_states() > 0; });
+  const auto roots = needed_outputs(m, [](const Block& b) { return !b.zero_crossings().empty(); });
+  for (std::size_t k = 0; k < eval_.size(); ++k) {
+    if (rhs[k]) rhs_eval_.push_back(eval_[k]);
+    if (roots[k]) root_eval_.push_back(eval_[k]);
+  }
+}
+
+// For each step of the schedule: whether the methods of blocks that `uses` selects read it, as
+// their input or through the feedthrough of outputs they read (a block's own outputs are valid
+// in its event handlers and step hook only: context.hpp). Drivers come before readers in the
+// schedule, so one backward walk finds them all.
+std::vector<char> ModelEval::needed_outputs(const Model& m,
+                                            const std::function<bool(const Block&)>& uses) {
+  const auto& sched = m.schedule();
+  std::vector<int> step_at(static_cast<std::size_t>(m.signal_size()) + 1, -1);  // offset -> step
+  for (std::size_t k = 0; k < sched.size(); ++k) {
+    const FlatBlock& fb = m.blocks()[sched[k].block];
+    step_at[fb.slots.output_offsets[sched[k].port]] = static_cast<int>(k);
+  }
+  std::vector<char> need(sched.size(), 0);
+  auto mark_input = [&](const FlatBlock& fb, int q) {
+    if (!fb.slots.input_connected[q]) return;
+    const int k = step_at[fb.slots.input_offsets[q]];
+    if (k >= 0) need[k] = 1;
+  };
+  for (std::size_t b = 0; b < m.blocks().size(); ++b) {
+    const FlatBlock& fb = m.blocks()[b];
+    if (!uses(*fb.block)) continue;
+    for (std::size_t q = 0; q < fb.block->inputs().size(); ++q) mark_input(fb, static_cast<int>(q));
+  }
+  for (std::size_t k = sched.size(); k-- > 0;) {
+    if (!need[k]) continue;
+    const FlatBlock& fb = m.blocks()[sched[k].block];
+    for (int q : fb.block->outputs()[sched[k].port].feedthrough) mark_input(fb, q);
+  }
+  return need;
 }
 
 std::vector<int> ModelEval::evaluation_order() const {
@@ -42,8 +80,8 @@ std::vector<int> ModelEval::evaluation_order() const {
   return order;
 }
 
-void ModelEval::outputs_not_finite(bool strict) {
-  for (const EvalStep& e : eval_)  // the first in evaluation order is the origin
+void ModelEval::outputs_not_finite(bool strict, const std::vector<EvalStep>& steps) {
+  for (const EvalStep& e : steps)  // the first in evaluation order is the origin
     if (!all_finite(e.y, e.width)) {
       if (strict) nonfinite.clear();
       nonfinite.note(block(e.flat), "output \"" + e.block->outputs()[e.port].name + "\"", frame.t);

@@ -3,6 +3,7 @@
 // no look-up, allocation or string work. Errors thrown by a block's methods name the block.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,19 +32,16 @@ class ModelEval {
   // Evaluates every output in schedule order. `strict`: a non-finite value is an error now;
   // otherwise it is noted and reported as recoverable (CVODE retries with a smaller step).
   bool eval_outputs(bool strict) {
-    const EvalStep* current = nullptr;
-    try {  // free unless something throws: no work per block beyond remembering which one
-      for (const EvalStep& e : eval_) {
-        current = &e;
-        e.block->calc_output(*e.ctx, e.port, e.y);
-      }
-    } catch (...) {
-      rethrow_naming(current->flat);
-    }
+    run(eval_);
     if (all_finite(signals.data(), model_.signal_size())) return true;
-    outputs_not_finite(strict);
+    outputs_not_finite(strict, eval_);
     return false;
   }
+  // Only the outputs the derivatives read (directly or through feedthrough), for the RHS; and
+  // only those the zero-crossing functions read, for CVODE's root function. Outputs nothing
+  // integrated reads (measurements, displays, logged-only signals) wait for accepted points.
+  bool eval_rhs_outputs() { return eval_some(rhs_eval_); }
+  bool eval_root_outputs() { return eval_some(root_eval_); }
 
   // dx/dt at the frame (outputs evaluated). 0, or 1 for a non-finite derivative (noted).
   int eval_derivatives(double* dx) {
@@ -86,6 +84,8 @@ class ModelEval {
   Frame frame;
   std::vector<double> x, tmp, xd, signals;  // tmp: a state interpolated for logging
   bool changed = false;                     // an event handler changed a state
+  bool restart = false;  // a handler ran whose events need a solver restart (not quiet_events)
+  void note_handler(int b) { restart = restart || !model_.quiet_events(b); }
   NonFinite nonfinite;
 
  private:
@@ -98,20 +98,42 @@ class ModelEval {
     int width;
     int flat;  // index in the model, for messages
   };
+  void run(const std::vector<EvalStep>& steps) {
+    const EvalStep* current = nullptr;
+    try {  // free unless something throws: no work per block beyond remembering which one
+      for (const EvalStep& e : steps) {
+        current = &e;
+        e.block->calc_output(*e.ctx, e.port, e.y);
+      }
+    } catch (...) {
+      rethrow_naming(current->flat);
+    }
+  }
+  bool eval_some(const std::vector<EvalStep>& steps) {
+    run(steps);
+    for (const EvalStep& e : steps)
+      if (!all_finite(e.y, e.width)) {
+        outputs_not_finite(false, steps);
+        return false;
+      }
+    return true;
+  }
   struct DerivStep {
     const Block* block;
     const Context* ctx;
     int offset;
     int flat;
   };
-  void outputs_not_finite(bool strict);
+  void outputs_not_finite(bool strict, const std::vector<EvalStep>& steps);
+  static std::vector<char> needed_outputs(const Model& m,
+                                          const std::function<bool(const Block&)>& uses);
   void derivatives_not_finite(const double* dx);
 
   const Model& model_;
   std::vector<std::unique_ptr<Work>> owned_work_;
   std::vector<Work*> work_;
   std::vector<Context> contexts_;
-  std::vector<EvalStep> eval_;
+  std::vector<EvalStep> eval_, rhs_eval_, root_eval_;  // all, for the RHS, for the roots
   std::vector<DerivStep> derivs_;
 };
 

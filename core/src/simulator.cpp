@@ -39,7 +39,7 @@ class Run final : public OdeSystem {
     // A negative return makes CVODE give up at once; loop() throws.
     if (stop_.in_rhs(t)) return -1;
     ev_.set_frame(t, x);
-    if (!ev_.eval_outputs(false)) return 1;
+    if (!ev_.eval_rhs_outputs()) return 1;
     if (ev_.model().num_states() == 0) {
       dx[0] = 0.0;
       return 0;
@@ -49,7 +49,7 @@ class Run final : public OdeSystem {
 
   int roots(double t, const double* x, double* g) override {
     ev_.set_frame(t, x);
-    if (!ev_.eval_outputs(false)) return 1;
+    if (!ev_.eval_root_outputs()) return 1;
     ev_.eval_zero_crossings(g);
     return 0;
   }
@@ -116,10 +116,11 @@ void Run::loop() {
     stop_.check(t);
     if (instant_.due_now(t)) {  // scheduled "now" by a handler of another event
       ev_.changed = false;
+      ev_.restart = false;
       instant_.handle(t, nullptr);
       guards_.chattering(t, result_.events);
       run_step_hooks();
-      integ_->reinit(t, ev_.x.data());
+      if (ev_.restart) integ_->reinit(t, ev_.x.data());
     }
     const double t_stop = std::min(t_end, instant_.next_event_time());
     if (!(t_stop > t))
@@ -149,6 +150,7 @@ void Run::loop() {
 
     // An event instant: see the order of operations in blocksim/simulator.hpp.
     ev_.changed = false;
+    ev_.restart = false;
     const bool root = outcome == CvodeIntegrator::Outcome::Root;
     const bool stop = outcome == CvodeIntegrator::Outcome::StopTime;  // also at t_end
     bool event = false;
@@ -161,7 +163,8 @@ void Run::loop() {
       guards_.chattering(t_new, result_.events);
       if (opt_.log_events) log_.record(t_new);  // the right limit
       run_step_hooks();  // hooks see the post-event values too: a jump is two points at t_new
-      if (t_new < t_end) integ_->reinit(t_new, ev_.x.data());
+      // Only observers' events (quiet_events): the solution is smooth there, go on.
+      if (t_new < t_end && ev_.restart) integ_->reinit(t_new, ev_.x.data());
     } else {
       guards_.stall(t_new, integ_->last_step(), steps - steps_, result_.events,
                     ev_.nonfinite.last());

@@ -78,6 +78,10 @@ class Block {
   const std::vector<ZeroCrossing>& zero_crossings() const { return zero_crossings_; }
   const std::vector<SampleTime>& sample_times() const { return sample_times_; }
   bool wants_step_hook() const { return step_hook_; }
+  // An observer's events change only its own discrete states and Work (it has no continuous
+  // states): when its outputs feed no block with continuous states or zero crossings, the
+  // solver goes on after them without a restart (Model::quiet_events).
+  bool observer() const { return observer_; }
   double max_step() const { return max_step_; }
 
   // --- Behaviour, called by the engine ---
@@ -118,6 +122,7 @@ class Block {
   int add_sample_time(double period, double offset = 0.0);
   void request_step_hook() { step_hook_ = true; }
   void limit_step(double h) { max_step_ = h; }
+  void declare_observer() { observer_ = true; }
 
  private:
   std::vector<InputPort> inputs_;
@@ -126,6 +131,7 @@ class Block {
   std::vector<ZeroCrossing> zero_crossings_;
   std::vector<SampleTime> sample_times_;
   bool step_hook_ = false;
+  bool observer_ = false;
   double max_step_ = kInfinity;
 };
 

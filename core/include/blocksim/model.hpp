@@ -65,6 +65,12 @@ class Model {
   std::shared_ptr<const Model> with_blocks(
       const std::vector<std::pair<int, std::shared_ptr<const Block>>>& replacements) const;
 
+  // True when the events of block b need no solver restart: an observer (Block::observer())
+  // whose outputs reach, through direct feedthrough, no input of a block with continuous states
+  // or zero crossings. Restarting resets CVODE's order and step size; the simulator skips it at
+  // instants where only such blocks handled events.
+  bool quiet_events(int b) const { return quiet_[static_cast<std::size_t>(b)] != 0; }
+
   // Blocks (indices) that have states / zero crossings / a step hook: the loops of the RHS.
   const std::vector<int>& state_blocks() const { return state_blocks_; }
   const std::vector<int>& zc_blocks() const { return zc_blocks_; }
@@ -79,6 +85,7 @@ class Model {
   std::unordered_map<std::string, int> block_index_;
   std::unordered_map<std::string, std::size_t> signal_index_;  // signals_, then aliases_
   std::vector<int> state_blocks_, zc_blocks_, hook_blocks_;
+  std::vector<char> quiet_;
   int num_states_ = 0, num_discrete_ = 0, num_zc_ = 0, signal_size_ = 0;
 };
 

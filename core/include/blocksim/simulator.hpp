@@ -25,7 +25,8 @@
 //      in rounds until none fires.
 //   7. Guards: the chattering guard counts the instant.
 //   8. With log_events, log the right limit; step hooks run again (a jump is two points at t).
-//   9. Re-initialise CVODE at t (unless t = t_end).
+//   9. Re-initialise CVODE at t (unless t = t_end, or only observers handled events: see
+//      Model::quiet_events; their events leave the solution smooth).
 //  10. Log t if it is an output-grid point (or every step is logged): the values after the
 //      events, so logging is right-continuous.
 // Steps 3-6 run only when a root was found or an event is due; a step without events instead
