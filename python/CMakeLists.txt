@@ -11,8 +11,9 @@ pybind11_add_module(_core
   src/bind_block.cpp
   src/bind_diagram.cpp
   src/bind_design.cpp
-  src/bind_registry.cpp)
-target_link_libraries(_core PRIVATE blocksim blocksim_design blocksim_warnings)
+  src/bind_registry.cpp
+  src/bind_ensemble.cpp)
+target_link_libraries(_core PRIVATE blocksim blocksim_design blocksim_ensemble blocksim_warnings)
 # pybind11's own headers trip -Wshadow; keep our warnings on our code only.
 target_compile_options(_core PRIVATE -Wno-shadow)
 set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN")

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <thread>
@@ -167,6 +168,9 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
     } catch (const std::exception& e) {
       out.status[i] = CaseStatus::Failed;
       out.message[i] = e.what();
+    } catch (...) {
+      out.status[i] = CaseStatus::Failed;
+      out.message[i] = "unknown exception";
     }
     out.steps[i] = r.stats.steps;
     if (r.t.empty()) return;
@@ -190,21 +194,33 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
   for (std::size_t w = 0; w < jobs; ++w)
     pool.emplace_back([&] {
       for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < n;) {
-        run_case(i);
+        try {
+          run_case(i);
+        } catch (...) {  // reading the case's results failed: the row says so
+          out.status[i] = CaseStatus::Failed;
+          out.message[i] = "the case's results could not be read";
+        }
         done.fetch_add(1);
         wake.notify_one();
       }
     });
-  for (;;) {  // the calling thread watches: interrupt and progress run here
-    std::size_t d = done.load();
-    if (spec.progress) spec.progress(d, n);
-    if (d == n) break;
-    std::unique_lock<std::mutex> lock(mutex);
-    wake.wait_for(lock, std::chrono::milliseconds(5));
-    if (!stop.load() && spec.interrupt && spec.interrupt()) stop = true;
-    if (stop.load()) break;
+  std::exception_ptr failure;  // from the callbacks: stop the workers first, then rethrow
+  try {
+    for (;;) {  // the calling thread watches: interrupt and progress run here
+      const std::size_t d = done.load();
+      if (spec.progress) spec.progress(d, n);
+      if (d == n) break;
+      std::unique_lock<std::mutex> lock(mutex);
+      wake.wait_for(lock, std::chrono::milliseconds(5));
+      if (!stop.load() && spec.interrupt && spec.interrupt()) stop = true;
+      if (stop.load()) break;
+    }
+  } catch (...) {
+    failure = std::current_exception();
+    stop = true;
   }
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   if (spec.progress) spec.progress(done.load(), n);
   out.interrupted = stop.load();
   return out;

@@ -29,3 +29,9 @@ from .design import (deovershoot, design_delay_robust_smc, design_smc,  # noqa: 
                      fit_second_order, identify, identify_from_overshoot, stepinfo)
 __all__ += ["deovershoot", "design_delay_robust_smc", "design_smc", "fit_second_order",
             "identify", "identify_from_overshoot", "stepinfo"]
+
+# Ensembles: sweeps and Monte Carlo (docs/sweeps.md).
+from .ensemble import (EnsembleResult, LogUniform, Normal, TruncatedNormal,  # noqa: E402
+                       Uniform, monte_carlo, sweep)
+__all__ += ["EnsembleResult", "LogUniform", "Normal", "TruncatedNormal", "Uniform",
+            "monte_carlo", "sweep"]

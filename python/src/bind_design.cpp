@@ -66,19 +66,6 @@ py::tuple describe_options(const ParamTable<P>& table) {
 }
 
 // Keyword arguments through a table; None means "the default". `what`: "deovershoot option".
-template <class P>
-P parse_options(const ParamTable<P>& table, const py::dict& options, const std::string& what) {
-  Json j = to_json(options);
-  std::string names;
-  for (const auto& s : table.specs()) names += (names.empty() ? "" : ", ") + s.name;
-  for (auto it = j.begin(); it != j.end();) {
-    bool known = false;
-    for (const auto& s : table.specs()) known = known || s.name == it.key();
-    if (!known) throw ParamError(it.key(), "unknown " + what, "options: " + names);
-    it = it->is_null() ? j.erase(it) : std::next(it);
-  }
-  return table.parse(j);
-}
 
 DiagramFile file_from(const Diagram& d, const py::dict& options, const py::dict& info) {
   DiagramFile f;

@@ -23,11 +23,29 @@ SimOptions sim_options_from(const py::dict& options);
 // (blocksim.Interrupted), as in simulate().
 void run_watched(SimOptions options, const std::function<void(const SimOptions&)>& body);
 
+// Options of a table from keyword arguments (None: the default); unknown names are a ParamError
+// listing the known ones.
+template <class P>
+inline P parse_options(const ParamTable<P>& table, const py::dict& options,
+                       const std::string& what) {
+  Json j = to_json(options);
+  std::string names;
+  for (const auto& s : table.specs()) names += (names.empty() ? "" : ", ") + s.name;
+  for (auto it = j.begin(); it != j.end();) {
+    bool known = false;
+    for (const auto& s : table.specs()) known = known || s.name == it.key();
+    if (!known) throw ParamError(it.key(), "unknown " + what, "options: " + names);
+    it = it->is_null() ? j.erase(it) : std::next(it);
+  }
+  return table.parse(j);
+}
+
 void bind_errors(py::module_& m);
 void bind_result(py::module_& m);
 void bind_block(py::module_& m);
 void bind_diagram(py::module_& m);
 void bind_design(py::module_& m);
 void bind_registry(py::module_& m);
+void bind_ensemble(py::module_& m);
 
 }  // namespace blocksim::python

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_core, m) {
   bind_diagram(m);
   bind_design(m);
   bind_registry(m);
+  bind_ensemble(m);
 }
