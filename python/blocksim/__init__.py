@@ -32,6 +32,6 @@ __all__ += ["deovershoot", "design_delay_robust_smc", "design_smc", "fit_second_
 
 # Ensembles: sweeps and Monte Carlo (docs/sweeps.md).
 from .ensemble import (EnsembleResult, LogUniform, Normal, TruncatedNormal,  # noqa: E402
-                       Uniform, monte_carlo, sweep)
+                       Uniform, monte_carlo, sample_cases, sweep)
 __all__ += ["EnsembleResult", "LogUniform", "Normal", "TruncatedNormal", "Uniform",
-            "monte_carlo", "sweep"]
+            "monte_carlo", "sample_cases", "sweep"]

@@ -180,10 +180,8 @@ def monte_carlo(diagram: Diagram | Mapping | str | os.PathLike,
     --sample ... --n N --seed S`` on every platform. ``method``: "random" or "lhs" (Latin
     hypercube). ``params``: fixed values or a grid combined with every sample. Other keywords as
     for ``sweep``."""
-    if method not in ("random", "lhs"):
-        raise _core.ParamError(f'method: "random" or "lhs", got {method!r}')
-    dims = [(k, _spec(v)) for k, v in distributions.items()]
-    names, rows = _core.sample_cases(dims, int(n), int(seed), method == "lhs")
+    samples = sample_cases(distributions, n, seed, method=method)
+    names, rows = list(samples.columns), samples.to_numpy().tolist()
     if params:
         g_names, g_rows = _cases_from(params, False, None)
         names, rows = _product((g_names, g_rows), (names, rows))
@@ -195,6 +193,18 @@ def monte_carlo(diagram: Diagram | Mapping | str | os.PathLike,
                 kwargs.pop("workers", None), kwargs.pop("client", None),
                 kwargs.pop("chunk_size", None), kwargs.pop("progress", None),
                 kwargs.pop("allow_plugins", False), kwargs)
+
+
+def sample_cases(distributions: Mapping[str, Distribution], n: int, seed: int = 0, *,
+                 method: str = "random"):
+    """The cases ``monte_carlo`` would run, as a DataFrame (one column per name): e.g. to
+    derive other parameters from them before ``sweep(..., cases=df)``."""
+    import pandas as pd
+    if method not in ("random", "lhs"):
+        raise _core.ParamError(f'method: "random" or "lhs", got {method!r}')
+    names, rows = _core.sample_cases([(k, _spec(v)) for k, v in distributions.items()],
+                                     int(n), int(seed), method == "lhs")
+    return pd.DataFrame(rows, columns=names)
 
 
 # --- cases ---

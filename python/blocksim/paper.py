@@ -75,6 +75,19 @@ class Metrics:
                 self.settling(2), self.settling(5), f"{self.steady_error:.3g}"]
 
 
+def metrics_from_table(table, signal: str, t_end: float, t_step: float = 0.0) -> list[Metrics]:
+    """The Metrics of every row of an ensemble's table (its ``signal.*`` metric columns)."""
+    out = []
+    for _, row in table.iterrows():
+        m = {k: row[f"{signal}.{k}"] for k in ("overshoot", "t_peak", "rise_time", "settling_2",
+                                              "settling_5", "steady_error", "settled_2",
+                                              "settled_5")}
+        m.update(t_end=t_end, t_step=t_step)
+        out.append(Metrics(m["overshoot"], m["t_peak"], m["rise_time"], m["settling_2"],
+                           m["settling_5"], m["steady_error"], settled(m, 2), settled(m, 5)))
+    return out
+
+
 def settled(m: dict, band: int) -> bool:
     """Whether a stepinfo result settled into the band (2 or 5 %) before the horizon: StepInfo
     reports the horizon as the settling time when it did not."""
@@ -399,14 +412,25 @@ def claims_for(key: str, runs: dict[str, Run]) -> list[tuple[str, str, str, str]
 def monte_carlo(base: pathlib.Path, pid_file: str, smc_file: str, n: int, seed: int,
                 out: pathlib.Path, progress: Callable[[str], None],
                 smc_params: dict | None = None) -> dict:
-    """``smc_params``: the SMC's design on the nominal plant (the E2 identification)."""
-    rng = np.random.default_rng(seed)
+    """``smc_params``: the SMC's design on the nominal plant (the E2 identification). The
+    samples come from the engine's generator (blocksim.monte_carlo), the same for both
+    controllers, and run as one ensemble per controller on every core."""
     names = MONTE_CARLO
     nominal = blocksim.load(base / pid_file).parameters
-    samples = [{k: nominal[k] * rng.uniform(0.8, 1.2) for k in names} for _ in range(n)]
+    dists = {k: blocksim.Uniform(0.8 * nominal[k], 1.2 * nominal[k]) for k in names}
     stats = {}
     for label, f, design in (("PID", pid_file, {}), ("SMC-PID", smc_file, smc_params or {})):
-        stats[label] = [run_one("E2", label, base / f, {**design, **s}).metrics for s in samples]
+        d = blocksim.load(base / f)
+        spec = PANELS["E2"]
+        r = blocksim.monte_carlo(d, dists, n, seed, params=design, metrics=[spec["y"]],
+                                 final=float(d.parameters["r_step"]), derivative=spec["y_dot"],
+                                 progress=False)
+        failed = r.table[r.table["status"] != "ok"]
+        if len(failed):
+            progress(f"Monte Carlo {label}: {len(failed)} runs failed, first: "
+                     f"{failed['message'].iloc[0]}")
+        stats[label] = metrics_from_table(r.table[r.table["status"] == "ok"], spec["y"],
+                                          float(d.options["t_end"]))
         progress(f"Monte Carlo {label}: {n} runs")
     import matplotlib
     matplotlib.use("Agg")
@@ -434,7 +458,29 @@ def generalisation(base: pathlib.Path, out: pathlib.Path) -> dict:
     src = base / "mass_spring_damper_pid.json"
     new_path = out / "mass_spring_damper_smc.json"
     _, report = blocksim.deovershoot(src, reference="ref", output="plant.y", out=new_path)
-    return {"source": src, "new": new_path, "report": report}
+    return {"source": src, "new": new_path, "report": report,
+            "robustness": robustness(src, new_path)}
+
+
+ROBUST_PLANT = ["m", "c", "k"]  # the mass-spring-damper's parameters, varied +-20 %
+
+
+def robustness(src: pathlib.Path, new_path: pathlib.Path, n: int = 200, seed: int = 1) -> dict:
+    """The deovershoot result on plants other than the one it was designed on: plants with m,
+    c, k uniform within +-20 % (the engine's generator), each loop run as one ensemble over the
+    plant's denominator [m, c, k]."""
+    d = blocksim.load(src)
+    nominal = d.parameters
+    plants = blocksim.sample_cases(
+        {k: blocksim.Uniform(0.8 * nominal[k], 1.2 * nominal[k]) for k in ROBUST_PLANT}, n, seed)
+    dens = plants[ROBUST_PLANT].to_numpy().tolist()
+    ref = d.block_params("ref")
+    tables = {}
+    for label, path in (("PID alone", src), ("with the SMC", new_path)):
+        r = blocksim.sweep(path, {"plant.den": dens}, metrics=["plant.y"], final=ref["final"],
+                           initial=ref["initial"], t_step=ref["time"], progress=False)
+        tables[label] = r.table
+    return {"n": n, "seed": seed, "names": ROBUST_PLANT, "tables": tables}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -559,8 +605,9 @@ def write_report(out: pathlib.Path,
     if mc:
         lines += ["## Robustness: E2 Monte Carlo", "",
                   f"{mc['n']} samples of {', '.join(mc['names'])} drawn uniformly within +-20 % of "
-                  f"Table II (seed {mc['seed']}), each simulated with PID alone and SMC-PID (the SMC "
-                  f"designed on the nominal plant: the E2 identification of this run).", "",
+                  f"Table II (seed {mc['seed']}, the engine's generator: `blocksim.monte_carlo`), "
+                  f"each simulated with PID alone and SMC-PID (the SMC designed on the nominal "
+                  f"plant: the E2 identification of this run), as one ensemble per controller.", "",
                   "![Monte Carlo](e2_monte_carlo.png)", ""]
         rows = []
         for label, ms in mc["stats"].items():
@@ -593,6 +640,23 @@ def write_report(out: pathlib.Path,
                          verdict(a["overshoot"] < 0.005 and settled(a, 2)
                                  and a["settling_2"] <= b["settling_2"] * 1.0001,
                                  a["overshoot"] < 0.02)))
+        rob = gen["robustness"]
+        rows = []
+        for label, t in rob["tables"].items():
+            ok = t[t["status"] == "ok"]
+            os_ = 100 * ok["plant.y.overshoot"]
+            rows.append([label, f"{len(ok)}/{len(t)}", f"{os_.mean():.3g} %",
+                         f"{np.percentile(os_, 95):.3g} %", f"{os_.max():.3g} %"])
+        lines += [f"Robustness of the result: {rob['n']} plants with {', '.join(rob['names'])} "
+                  f"uniform within +-20 % of the nominal ones (seed {rob['seed']}), both loops run "
+                  f"as ensembles (`blocksim.sweep` over `plant.den`).", "",
+                  table(["loop", "runs ok", "overshoot mean", "p95", "max"], rows), ""]
+        smc = rob["tables"]["with the SMC"]
+        worst = smc["plant.y.overshoot"].max()
+        verdicts.append(("Remark 1", "...and keeps it off on plants within +-20 % (overshoot < 0.5 % "
+                         "on every sampled plant)",
+                         verdict(bool((smc["status"] == "ok").all()) and worst < 0.005,
+                                 worst < 0.02)))
     lines += ["## Summary", "", table(["experiment", "claim", "verdict"], [list(v) for v in verdicts]), "",
               f"Run time: {seconds:.1f} s."]
     path = out / "report.md"
@@ -603,7 +667,7 @@ def write_report(out: pathlib.Path,
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m blocksim.paper", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="out/paper", help="output folder (figures, report.md)")
-    ap.add_argument("--monte-carlo", type=int, default=40, help="samples per controller (0: skip)")
+    ap.add_argument("--monte-carlo", type=int, default=200, help="samples per controller (0: skip)")
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args(argv)
     out = pathlib.Path(args.out)
