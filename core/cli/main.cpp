@@ -7,13 +7,13 @@
 //   blocksim stepinfo FILE --signal S --final F [--t-step T] [--derivative S] [--json]
 //   blocksim identify FILE --signal S --final F [--t-step T] [--dead-time T] [--fit-delay]
 //   blocksim deovershoot FILE --reference REF --output S [--output-derivative S] --out NEW.json
+//   blocksim sweep FILE [--set NAME=VALUES]... [--sample NAME=DIST --n N] [--cases CSV] [--out T]
 // Exit codes: 0 ok, 1 simulation failure (partial results still written), 2 invalid input,
-// 130 interrupted by Ctrl-C (SIGINT) during `run` (partial results still written).
+// 130 interrupted by Ctrl-C (SIGINT) during `run` or `sweep` (partial results still written).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -23,28 +23,15 @@
 #include "blocksim/errors.hpp"
 #include "blocksim/plugin.hpp"
 #include "blocksim/simulator.hpp"
+#include "cli_common.hpp"
 #include "design_commands.hpp"  // design/cli: stepinfo, identify, deovershoot
+#include "sweep_command.hpp"    // ensemble/cli: sweep
 
 namespace {
 
 using namespace blocksim;
 
-constexpr int kOk = 0, kSimulationFailed = 1, kInvalidInput = 2, kInterrupted = 130;
-
-// Set by the SIGINT handler, read by the run's interrupt callback (SimOptions::interrupt).
-volatile std::sig_atomic_t g_interrupted = 0;
-
-extern "C" void on_sigint(int) { g_interrupted = 1; }
-
-// Ctrl-C stops the run cleanly (partial results written). The handler is one-shot
-// (SA_RESETHAND): a second Ctrl-C kills the process the default way.
-void catch_sigint() {
-  struct sigaction sa {};
-  sa.sa_handler = on_sigint;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-}
+using namespace blocksim::cli;
 
 std::vector<Override> parse_overrides(const std::vector<std::string>& sets) {
   std::vector<Override> out;
@@ -72,22 +59,6 @@ void write_partial(const SolverError& e, const std::string& out, const char* bef
   e.partial_result()->write(out);
   std::fprintf(stderr, "wrote the %zu samples logged before the %s to %s\n",
                e.partial_result()->t.size(), before, out.c_str());
-}
-
-// "--sim rtol=1e-9": the value is JSON when it parses as JSON, else a string ("--sim
-// solver=adams").
-Json parse_settings(const std::vector<std::string>& sims) {
-  Json out = Json::object();
-  for (const auto& s : sims) {
-    if (s.find('=') == std::string::npos || s[0] == '=')
-      throw ParamError("--sim", "expected SETTING=VALUE, got \"" + s.substr(0, 60) + "\"",
-                       "blocksim describe --simulation");
-    const Override o = parse_override(s);
-    if (o.target.find('.') != std::string::npos)
-      throw ParamError(o.target, "not a simulation setting", "blocksim describe --simulation");
-    out[o.target] = o.value;
-  }
-  return out;
 }
 
 // The diagram's settings, then --sim SETTING=VALUE, read and checked by the settings' table
@@ -169,6 +140,7 @@ int main(int argc, char** argv) {
   graph_cmd->add_option("file", file, "diagram (.json)")->required();
 
   const auto run_design_command = add_design_commands(app);
+  const auto run_sweep_command = add_sweep_command(app);
 
   try {
     app.parse(argc, argv);
@@ -225,6 +197,7 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (const int code = run_design_command(); code >= 0) return code;
+    if (const int code = run_sweep_command(); code >= 0) return code;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kInvalidInput;

@@ -7,7 +7,6 @@
 #include "design_commands.hpp"
 
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -18,74 +17,12 @@
 #include "blocksim/design/step_metrics.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
+#include "table_flags.hpp"
 
 namespace blocksim {
 namespace {
 
 constexpr int kOk = 0, kSimulationFailed = 1;
-
-// One flag per row of an options table; values() gives the JSON object of those given, for
-// ParamTable::parse (which checks them and fills in the defaults).
-class TableFlags {
- public:
-  template <class P>
-  TableFlags(CLI::App* cmd, const ParamTable<P>& table) : specs_(&table.specs()) {
-    const Json defaults = table.to_json(P{});
-    values_.resize(specs_->size());
-    for (std::size_t i = 0; i < specs_->size(); ++i) {
-      const ParamSpec& s = (*specs_)[i];
-      Value& v = values_[i];
-      std::string help = s.doc + (s.unit.empty() ? "" : " [" + s.unit + "]");
-      if (s.kind == ParamKind::Boolean) {
-        v.negated = defaults.at(s.name) == true;
-        v.option = cmd->add_flag(option_flag(s, defaults), v.flag, help);
-        continue;
-      }
-      const Json& d = defaults.at(s.name);
-      if (!s.required && !d.is_null() && !(d.is_string() && d.get<std::string>().empty()))
-        help += " (default " + (d.is_string() ? d.get<std::string>() : d.dump()) + ")";
-      v.option = cmd->add_option(option_flag(s, defaults), v.text, help);
-      v.option->type_name(s.kind == ParamKind::String ? "TEXT" : "NUMBER");
-      if (s.required) v.option->required();
-    }
-  }
-
-  bool given(const std::string& name) const {
-    for (std::size_t i = 0; i < specs_->size(); ++i)
-      if ((*specs_)[i].name == name) return values_[i].option->count() > 0;
-    return false;
-  }
-
-  Json values() const {
-    Json out = Json::object();
-    for (std::size_t i = 0; i < specs_->size(); ++i) {
-      const ParamSpec& s = (*specs_)[i];
-      const Value& v = values_[i];
-      if (v.option->count() == 0) continue;
-      if (s.kind == ParamKind::Boolean) {
-        out[s.name] = !v.negated;
-      } else if (s.kind == ParamKind::String) {
-        out[s.name] = v.text;
-      } else {
-        char* end = nullptr;
-        const double x = std::strtod(v.text.c_str(), &end);
-        if (v.text.empty() || *end != '\0')
-          throw ParamError(s.name, "must be a number, got \"" + v.text + "\"");
-        out[s.name] = x;
-      }
-    }
-    return out;
-  }
-
- private:
-  struct Value {
-    CLI::Option* option = nullptr;
-    std::string text;
-    bool flag = false, negated = false;
-  };
-  const std::vector<ParamSpec>* specs_;
-  std::vector<Value> values_;
-};
 
 struct Common {
   std::string file;
@@ -124,11 +61,7 @@ void add_step_options(CLI::App* cmd, StepArgs& a) {
 StepSpec step_spec(const StepArgs& a, const DiagramFile& f) {
   StepSpec spec = StepSpec::table().parse(a.spec->values());
   if (!a.spec->given("t_step")) {
-    const BlockEntry* step = nullptr;
-    int steps = 0;
-    for (const auto& e : f.diagram.entries())
-      if (e.type == "Step") step = (++steps == 1) ? &e : step;
-    if (steps == 1 && step->params.contains("time") && step->params["time"].is_number()) {
+    if (const BlockEntry* step = only_step_block(f.diagram)) {
       spec.t_step = step->params["time"].get<double>();
       if (!a.common.json)
         std::printf("t_step = %g (the time of Step block \"%s\")\n", spec.t_step,

@@ -128,7 +128,7 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
     logging.log.push_back(model.signals().front().name);
 
   std::atomic<bool> stop{false};
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> next{0}, done{0}, failed{0};
   std::mutex mutex;
   std::condition_variable wake;
 
@@ -191,13 +191,14 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
     pool.emplace_back([&] {
       for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < n;) {
         run_case(i);
+        if (out.status[i] == CaseStatus::Failed) failed.fetch_add(1);
         done.fetch_add(1);
         wake.notify_one();
       }
     });
   for (;;) {  // the calling thread watches: interrupt and progress run here
     std::size_t d = done.load();
-    if (spec.progress) spec.progress(d, n);
+    if (spec.progress) spec.progress(d, n, failed.load());
     if (d == n) break;
     std::unique_lock<std::mutex> lock(mutex);
     wake.wait_for(lock, std::chrono::milliseconds(5));
@@ -205,7 +206,7 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
     if (stop.load()) break;
   }
   for (auto& t : pool) t.join();
-  if (spec.progress) spec.progress(done.load(), n);
+  if (spec.progress) spec.progress(done.load(), n, failed.load());
   out.interrupted = stop.load();
   return out;
 }

@@ -165,7 +165,7 @@ TEST(Ensemble, AnInterruptStopsWithWhatIsDone) {
   const DiagramFile f = load_diagram_file(kE1);
   EnsembleSpec spec = e1_spec(1);
   std::atomic<int> polls{0};
-  spec.progress = [&](std::size_t done, std::size_t) {
+  spec.progress = [&](std::size_t done, std::size_t, std::size_t) {
     if (done > 0) polls = 1;
   };
   spec.interrupt = [&] { return polls.load() > 0; };

@@ -29,8 +29,8 @@ struct EnsembleSpec {
   // Polled on the calling thread about every 5 ms: true stops the ensemble (running cases stop
   // where they are and are reported as interrupted, the others as not run).
   std::function<bool()> interrupt;
-  // Called on the calling thread as cases complete (done, total).
-  std::function<void(std::size_t, std::size_t)> progress;
+  // Called on the calling thread as cases complete (done, total, failed so far).
+  std::function<void(std::size_t, std::size_t, std::size_t)> progress;
 };
 
 enum class CaseStatus { Ok, Failed, Interrupted, NotRun };

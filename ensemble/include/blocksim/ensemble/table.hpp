@@ -11,8 +11,8 @@ namespace blocksim {
 struct TableColumn {
   std::string name;
   bool is_text = false;
-  std::vector<double> numbers;       // when !is_text
-  std::vector<std::string> texts;    // when is_text
+  std::vector<double> numbers;     // when !is_text
+  std::vector<std::string> texts;  // when is_text
   std::size_t size() const { return is_text ? texts.size() : numbers.size(); }
 };
 

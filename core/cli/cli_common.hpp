@@ -1,0 +1,51 @@
+// What the blocksim CLI's commands share (core/cli/main.cpp, ensemble/cli): exit codes, Ctrl-C
+// handling and the --sim settings.
+#pragma once
+
+#include <csignal>
+#include <string>
+#include <vector>
+
+#include "blocksim/diagram_file.hpp"
+#include "blocksim/errors.hpp"
+
+namespace blocksim::cli {
+
+constexpr int kOk = 0, kSimulationFailed = 1, kInvalidInput = 2, kInterrupted = 130;
+
+// Set by the SIGINT handler, read by the commands' interrupt callbacks.
+inline volatile std::sig_atomic_t g_interrupted = 0;
+
+}  // namespace blocksim::cli
+
+extern "C" inline void blocksim_cli_on_sigint(int) { blocksim::cli::g_interrupted = 1; }
+
+namespace blocksim::cli {
+
+// Ctrl-C stops the work cleanly (partial results written). The handler is one-shot
+// (SA_RESETHAND): a second Ctrl-C kills the process the default way.
+inline void catch_sigint() {
+  struct sigaction sa {};
+  sa.sa_handler = blocksim_cli_on_sigint;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+}
+
+// "--sim rtol=1e-9": the value is JSON when it parses as JSON, else a string ("--sim
+// solver=adams").
+inline Json parse_settings(const std::vector<std::string>& sims) {
+  Json out = Json::object();
+  for (const auto& s : sims) {
+    if (s.find('=') == std::string::npos || s[0] == '=')
+      throw ParamError("--sim", "expected SETTING=VALUE, got \"" + s.substr(0, 60) + "\"",
+                       "blocksim describe --simulation");
+    const Override o = parse_override(s);
+    if (o.target.find('.') != std::string::npos)
+      throw ParamError(o.target, "not a simulation setting", "blocksim describe --simulation");
+    out[o.target] = o.value;
+  }
+  return out;
+}
+
+}  // namespace blocksim::cli
