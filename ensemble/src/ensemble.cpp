@@ -129,7 +129,7 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
     logging.log.push_back(model.signals().front().name);
 
   std::atomic<bool> stop{false};
-  std::atomic<std::size_t> next{0}, done{0};
+  std::atomic<std::size_t> next{0}, done{0}, failed{0};
   std::mutex mutex;
   std::condition_variable wake;
 
@@ -200,6 +200,7 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
           out.status[i] = CaseStatus::Failed;
           out.message[i] = "the case's results could not be read";
         }
+        if (out.status[i] == CaseStatus::Failed) failed.fetch_add(1);
         done.fetch_add(1);
         wake.notify_one();
       }
@@ -208,7 +209,7 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
   try {
     for (;;) {  // the calling thread watches: interrupt and progress run here
       const std::size_t d = done.load();
-      if (spec.progress) spec.progress(d, n);
+      if (spec.progress) spec.progress(d, n, failed.load());
       if (d == n) break;
       std::unique_lock<std::mutex> lock(mutex);
       wake.wait_for(lock, std::chrono::milliseconds(5));
@@ -221,7 +222,7 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
   }
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  if (spec.progress) spec.progress(done.load(), n);
+  if (spec.progress) spec.progress(done.load(), n, failed.load());
   out.interrupted = stop.load();
   return out;
 }

@@ -135,7 +135,7 @@ void bind_ensemble(py::module_& m) {
                                  spec.contains("step") ? py::dict(spec["step"]) : py::dict(),
                                  "step metric option");
         if (!progress.is_none())
-          s.progress = [progress](std::size_t done, std::size_t total) {
+          s.progress = [progress](std::size_t done, std::size_t total, std::size_t) {
             py::gil_scoped_acquire gil;
             progress(done, total);
           };
