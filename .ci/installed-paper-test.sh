@@ -10,7 +10,7 @@ repo=$(pwd)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 python3 -m venv "$tmp/venv"
-"$tmp/venv/bin/python" -m pip install -q "${wheel}[plot]"
+"$tmp/venv/bin/python" -m pip install -q "${wheel}[paper]"
 cd "$tmp"
 case "$(pwd -P)" in "$repo"*) echo "temp dir inside the repository"; exit 1 ;; esac
 MPLBACKEND=Agg "$tmp/venv/bin/python" -m blocksim.paper --out paper > paper.log \

@@ -9,7 +9,8 @@ echo "== clang-format check"
 bash .ci/check-format.sh
 
 echo "== C++ tests (Release)"
-ctest --test-dir build --output-on-failure -j"$(nproc)"
+# BLOCKSIM_TEST_PYTHON: the Parquet writer's test reads its file back with pyarrow.
+BLOCKSIM_TEST_PYTHON="$PWD/.venv/bin/python" ctest --test-dir build --output-on-failure -j"$(nproc)"
 
 echo "== C++ tests (AddressSanitizer + UBSan)"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DBLOCKSIM_SANITIZE=ON \
@@ -43,3 +44,5 @@ echo "== benchmark (informational, never an assertion)"
 ./build/benchmarks/bench_dc_motor 21
 .venv/bin/python benchmarks/python_overhead.py 21
 ./build/benchmarks/bench_custom_block 51
+./build/benchmarks/bench_ensemble 3
+.venv/bin/python benchmarks/ensemble_dask.py 10000

@@ -275,7 +275,8 @@ class Loader {
     }
     if (doc.contains("simulation")) {
       if (depth == 0) params.begin_uses();
-      read_simulation(doc["simulation"], params, out.options);
+      read_simulation(doc["simulation"], params, out.options,
+                      depth == 0 ? &out.parameter_uses : nullptr);
       if (depth == 0) out.parameter_uses["simulation"] = params.end_uses();
     }
     if (depth == 0) check_simulation(doc, out.options);
@@ -591,7 +592,9 @@ class Loader {
     }
   }
 
-  void read_simulation(const Json& s, DiagramParameters& params, SimOptions& o) {
+  // `uses`: where to record what each setting uses ("simulation/t_end"), or nullptr.
+  void read_simulation(const Json& s, DiagramParameters& params, SimOptions& o,
+                       std::map<std::string, std::set<std::string>>* uses) {
     if (!s.is_object()) {
       problem("/simulation", "must be an object", "");
       return;
@@ -611,7 +614,14 @@ class Loader {
       try {
         const bool literal = spec->kind == ParamKind::String || spec->kind == ParamKind::Boolean ||
                              spec->kind == ParamKind::Strings;
-        resolved[it.key()] = literal ? it.value() : params.resolve(it.value());
+        if (uses) params.begin_uses();
+        try {
+          resolved[it.key()] = literal ? it.value() : params.resolve(it.value());
+        } catch (...) {
+          if (uses) params.end_uses();
+          throw;
+        }
+        if (uses) (*uses)["simulation/" + it.key()] = params.end_uses();
       } catch (const Error& e) {
         problem("/simulation/" + token(it.key()), e.detail(), e.hint());
       }

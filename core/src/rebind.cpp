@@ -66,9 +66,14 @@ Rebinder::Rebinder(DiagramFile base, std::vector<std::string> targets, const Reg
     bool uses_swept = false;
     for (const auto& s : swept) uses_swept = uses_swept || uses.count(s);
     if (!uses_swept) continue;
+    if (who.rfind("simulation/", 0) == 0) {  // a setting: taken from the reloaded document
+      reload_ = true;
+      reloaded_settings_.push_back(who.substr(std::string("simulation/").size()));
+      continue;
+    }
     const int i = base_.diagram.entry_index(who);
     if (i < 0 || base_.diagram.entries()[static_cast<std::size_t>(i)].subsystem) {
-      reload_ = true;  // the settings ("simulation") or a subsystem instance
+      reload_ = true;  // a subsystem instance (or the settings as a whole)
       continue;
     }
     const BlockEntry& e = base_.diagram.entries()[static_cast<std::size_t>(i)];
@@ -91,7 +96,12 @@ Rebinder::Case Rebinder::bind(const std::vector<Json>& values) const {
       extend_(f.diagram);
       f.model = std::make_shared<const Model>(f.diagram);
     }
-    return {f.model, f.options, true};
+    // The base's settings (which may differ from the file's: --sim, Python keywords), with the
+    // settings that use a swept parameter as the document evaluates them now.
+    const Json now = sim_option_table().to_json(f.options);
+    Json changed = Json::object();
+    for (const auto& k : reloaded_settings_) changed[k] = now.at(k);
+    return {f.model, sim_options_from_json(changed, base_.options), true};
   }
   // The parameter table of this case: the document's entries with the swept ones replaced.
   DiagramParameters table;

@@ -155,9 +155,13 @@ TEST(Ensemble, AStructuralChangeRecompilesOnlyThatCase) {
 
 TEST(Ensemble, SettingsThatUseASweptParameterReloadTheDocument) {
   const DiagramFile f = load_diagram_file(kE1);
-  const Rebinder b(f, {"t_end"});
+  DiagramFile g = f;
+  g.options.rtol = 1e-5;  // as --sim or Python keywords would set it: kept by every case
+  const Rebinder b(g, {"t_end"});
   EXPECT_TRUE(b.reloads());
-  EXPECT_EQ(b.bind({0.2}).options.t_end, 0.2);
+  const Rebinder::Case c = b.bind({0.2});
+  EXPECT_EQ(c.options.t_end, 0.2);
+  EXPECT_EQ(c.options.rtol, 1e-5);
   EXPECT_FALSE(Rebinder(f, {"Kp"}).reloads());
 }
 

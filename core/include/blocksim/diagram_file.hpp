@@ -62,8 +62,8 @@ struct DiagramFile {
   // re-evaluates the parameters without reading the file again.
   std::shared_ptr<const Json> source;
   // The diagram parameters that each top-level block's parameters use, directly or through
-  // other parameters, by block name ("simulation": the settings). What a parameter sweep has to
-  // evaluate again (rebind.hpp).
+  // other parameters, by block name ("simulation": the settings; "simulation/t_end": one
+  // setting). What a parameter sweep has to evaluate again (rebind.hpp).
   std::map<std::string, std::set<std::string>> parameter_uses;
   // `diagram` compiled at load (that is how unconnected inputs and algebraic loops are found);
   // simulate it rather than compiling again. Null when blocks were left unchecked; stale once

@@ -58,6 +58,7 @@ class Rebinder {
   std::function<void(Diagram&)> extend_;
   bool reload_ = false;
   bool any_diagram_target_ = false;
+  std::vector<std::string> reloaded_settings_;  // settings that use a swept parameter
   std::vector<Dependent> dependents_;
 };
 
