@@ -16,6 +16,7 @@ namespace blocksim {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMaxResultValues = 2e9;  // 16 GB of doubles
 
 struct Column {
   std::string signal;
@@ -115,6 +116,38 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
     throw ParamError("trace_times", "traces need a time grid", "give the times to trace at");
   const std::size_t nm = out.metric_columns.size(), nf = finals.size(), nt = traces.size();
   const std::size_t ntimes = traces.empty() ? 0 : spec.trace_times.size();
+  if (ntimes) {  // a bad grid is one error now, not the same failure in every case
+    // Row j of a case's result is trace_times[j]: the engine logs sorted, unique times inside
+    // the run, so the grid must be that already.
+    const auto& tt = spec.trace_times;
+    for (std::size_t j = 0; j < tt.size(); ++j)
+      if (!std::isfinite(tt[j]) || (j > 0 && !(tt[j] > tt[j - 1])) ||
+          tt[j] < base.options.t_start || tt[j] > base.options.t_end)
+        throw ParamError("trace_times",
+                         "must increase strictly within [t_start, t_end] = [" +
+                             format_number(base.options.t_start) + ", " +
+                             format_number(base.options.t_end) + "]; time " + std::to_string(j) +
+                             " is " + format_number(tt[j]),
+                         "give increasing times inside the run");
+    SimOptions grid = base.options;
+    grid.output_times = spec.trace_times;
+    grid.output_step = 0;
+    try {
+      check_sim_options(grid);
+    } catch (ParamError& e) {
+      e.add_context("trace_times");
+      throw;
+    }
+  }
+  // The result arrays, checked before they are allocated (overflow-safe: each factor is
+  // bounded first).
+  const double values = static_cast<double>(n) * static_cast<double>(nm + nf + 4 + ntimes * nt);
+  if (values > kMaxResultValues)
+    throw ParamError("",
+                     "the results would hold " + format_number(values) + " values (" +
+                         std::to_string(n) + " cases), more than " +
+                         format_number(kMaxResultValues),
+                     "trace fewer signals or times, or run the cases in chunks");
   out.metrics.assign(n * nm, kNaN);
   out.finals.assign(n * nf, kNaN);
   out.traces.assign(n * ntimes * nt, kNaN);

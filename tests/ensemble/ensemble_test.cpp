@@ -204,3 +204,19 @@ TEST(Rebinder, ReCreatesOnlyTheBlocksThatUseASweptParameter) {
   EXPECT_THROW_MSG(Rebinder(f, {"pid.kpp"}), ParamError, "kp");
   EXPECT_THROW_MSG(Rebinder(f, {"Kp", "Kp"}), ParamError, "twice");
 }
+
+TEST(Ensemble, ABadSpecFailsUpFrontNotInEveryCase) {
+  const DiagramFile f = load_diagram_file(kE1);
+  EnsembleSpec spec = e1_spec(1);
+  spec.trace_times = {0.0, 0.2, 0.1};  // not increasing
+  EXPECT_THROW_MSG(run_ensemble(f, kp_cases(3), spec), ParamError, "trace_times");
+  spec = e1_spec(1);
+  spec.traces = {"motor.q"};
+  EXPECT_THROW_MSG(run_ensemble(f, kp_cases(3), spec), DiagramError, "motor.q");
+  spec = e1_spec(1);
+  spec.trace_times.assign(200000, 0.0);
+  for (std::size_t j = 0; j < spec.trace_times.size(); ++j) spec.trace_times[j] = 1e-6 * j;
+  CaseTable many = kp_cases(2);
+  many.rows.resize(20000, many.rows[0]);  // 20000 cases x 200000 times: refused before allocating
+  EXPECT_THROW_MSG(run_ensemble(f, many, spec), ParamError, "chunks");
+}
