@@ -44,5 +44,5 @@ echo "== benchmark (informational, never an assertion)"
 ./build/benchmarks/bench_dc_motor 21
 .venv/bin/python benchmarks/python_overhead.py 21
 ./build/benchmarks/bench_custom_block 51
-./build/benchmarks/bench_ensemble 3
+./build/benchmarks/bench_ensemble 5
 .venv/bin/python benchmarks/ensemble_dask.py 10000

@@ -234,8 +234,9 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
           out.message[i] = "the case's results could not be read";
         }
         if (out.status[i] == CaseStatus::Failed) failed.fetch_add(1);
-        done.fetch_add(1);
-        wake.notify_one();
+        // Only the last case wakes the watcher early: waking it per case would take a core from
+        // the workers hundreds of times a second on short runs.
+        if (done.fetch_add(1) + 1 == n) wake.notify_one();
       }
     });
   std::exception_ptr failure;  // from the callbacks: stop the workers first, then rethrow
