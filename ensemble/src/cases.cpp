@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <string_view>
@@ -457,6 +458,20 @@ CaseTable parse_case_csv(const std::string& text, const std::string& origin) {
 }
 
 CaseTable read_case_csv(const std::string& path) {
+  const auto ends_with = [&path](const std::string& ext) {
+    return path.size() >= ext.size() &&
+           path.compare(path.size() - ext.size(), ext.size(), ext) == 0;
+  };
+  if (ends_with(".parquet") || ends_with(".pq"))
+    throw ParamError("", "cannot read cases from Parquet here: " + in_quotes(path),
+                     "convert it to CSV, or pass it from Python: blocksim.sweep(..., cases=path)");
+  std::error_code ec;  // only regular files: a FIFO or a device would block or never end
+  if (!std::filesystem::exists(path, ec))
+    throw ParamError("", "cannot open case file " + in_quotes(path) + ": no such file",
+                     "check the path");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw ParamError("", "case file " + in_quotes(path) + " is not a regular file",
+                     "check the path");
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw ParamError("", "cannot open case file " + in_quotes(path), "check the path");
   const std::streamoff size = in.tellg();

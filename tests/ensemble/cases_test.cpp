@@ -327,3 +327,10 @@ TEST(CasesCsv, ReadsFiles) {
   EXPECT_THROW_MSG(read_case_csv(BLOCKSIM_SOURCE_DIR "/tests/ensemble/data/bad_cases.csv"),
                    ParamError, "bad_cases.csv:4:", "\"oops\" is not a finite number");
 }
+
+TEST(CasesCsv, OnlyRegularCsvFilesAreRead) {
+  EXPECT_THROW_MSG(read_case_csv("/dev/zero"), ParamError, "not a regular file");
+  EXPECT_THROW_MSG(read_case_csv(std::string(BLOCKSIM_SOURCE_DIR) + "/tests"), ParamError,
+                   "not a regular file");
+  EXPECT_THROW_MSG(read_case_csv("cases.parquet"), ParamError, "Parquet", "blocksim.sweep");
+}
