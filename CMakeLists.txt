@@ -15,7 +15,8 @@ option(BLOCKSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(BLOCKSIM_BUILD_PYTHON "Build the Python module blocksim._core (set by pip install .)" OFF)
 option(BLOCKSIM_FUZZ "Build the libFuzzer targets (tests/fuzz/; clang only, ASan+UBSan)" OFF)
 
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
+             sunmatrixband sunlinsolband)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(muparser REQUIRED)

@@ -45,4 +45,5 @@ echo "== benchmark (informational, never an assertion)"
 .venv/bin/python benchmarks/python_overhead.py 21
 ./build/benchmarks/bench_custom_block 51
 ./build/benchmarks/bench_ensemble 5
+./build/benchmarks/bench_lag_chain 3
 .venv/bin/python benchmarks/ensemble_dask.py 10000

@@ -17,3 +17,8 @@ target_link_libraries(bench_ensemble PRIVATE blocksim blocksim_ensemble SUNDIALS
                       SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
                       blocksim_warnings)
 target_compile_definitions(bench_ensemble PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Large diagrams: a chain of N lags against hand-written CVODE with a band solver.
+add_executable(bench_lag_chain lag_chain_bench.cpp)
+target_link_libraries(bench_lag_chain PRIVATE blocksim SUNDIALS::cvode SUNDIALS::nvecserial
+                      SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband blocksim_warnings)

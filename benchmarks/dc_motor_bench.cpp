@@ -20,6 +20,7 @@
 #include "blocksim/simulator.hpp"
 #include "dc_motor_model.hpp"
 #include "handwritten_dc_motor.hpp"
+#include "timing.hpp"
 
 namespace {
 
@@ -47,10 +48,7 @@ blocksim::Diagram tf_pid_loop() {
   return d;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using bench::median;
 
 long peak_rss_kib() {
   rusage u{};

@@ -17,19 +17,13 @@
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/ensemble/ensemble.hpp"
 #include "handwritten_dc_motor.hpp"
+#include "timing.hpp"
 
 namespace {
 
-using clock_type = std::chrono::steady_clock;
-
-double seconds_since(clock_type::time_point t0) {
-  return std::chrono::duration<double>(clock_type::now() - t0).count();
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
+using bench::clock_type;
+using bench::median;
+using bench::seconds_since;
 
 // The hand-written program: every case a fresh CVODE run; overshoot = peak - 1.
 std::vector<double> handwritten_ensemble(const std::vector<double>& kp, int threads) {

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "blocksim/sim_options.hpp"
+
 // Expects `stmt` to throw E whose message contains every one of the given fragments.
 #define EXPECT_THROW_MSG(stmt, E, ...)                                   \
   do {                                                                   \
@@ -17,3 +19,14 @@
             << "message: " << e_.what() << "\n  lacks: " << frag_;       \
     }                                                                    \
   } while (0)
+
+// Settings for accuracy tests: t in [0, t_end], output every output_step, tight tolerances.
+inline blocksim::SimOptions tight_options(double t_end, double output_step, double rtol = 1e-10,
+                                          double atol = 1e-12) {
+  blocksim::SimOptions o;
+  o.t_end = t_end;
+  o.output_step = output_step;
+  o.rtol = rtol;
+  o.atol = atol;
+  return o;
+}

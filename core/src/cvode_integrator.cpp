@@ -3,7 +3,9 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_version.h>
+#include <sunlinsol/sunlinsol_band.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
@@ -108,9 +110,14 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, int n, double t0, const doub
   check(CVodeInit(mem_, &CvodeCallbacks::rhs, t0, BS_Y), "CVodeInit");
   check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
   check(CVodeSStolerances(mem_, s.rtol, s.atol), "CVodeSStolerances");
-  a_ = SUNDenseMatrix(n, n, BS_CTX);
-  ls_ = SUNLinSol_Dense(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
-  if (!a_ || !ls_) throw SolverError("creating the dense linear solver failed", "", t0);
+  if (s.band_upper >= 0 && s.band_lower >= 0) {
+    a_ = SUNBandMatrix(n, s.band_upper, s.band_lower, BS_CTX);
+    ls_ = SUNLinSol_Band(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
+  } else {
+    a_ = SUNDenseMatrix(n, n, BS_CTX);
+    ls_ = SUNLinSol_Dense(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
+  }
+  if (!a_ || !ls_) throw SolverError("creating the linear solver failed", "", t0);
   check(CVodeSetLinearSolver(mem_, static_cast<SUNLinearSolver>(ls_), static_cast<SUNMatrix>(a_)),
         "CVodeSetLinearSolver");
   if (s.max_step > 0) check(CVodeSetMaxStep(mem_, s.max_step), "CVodeSetMaxStep");

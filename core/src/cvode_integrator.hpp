@@ -1,6 +1,6 @@
 // The only place that includes SUNDIALS. Wraps one CVODE instance: BDF or Adams, Newton with a
-// dense direct linear solver, root finding, stop times and dense output. Exceptions never cross
-// CVODE's C frames: callbacks store them and return -1; step() rethrows.
+// dense or band direct linear solver, root finding, stop times and dense output. Exceptions never
+// cross CVODE's C frames: callbacks store them and return -1; step() rethrows.
 #pragma once
 
 #include <exception>
@@ -27,6 +27,9 @@ struct IntegratorSettings {
   double max_step = 0.0;
   double initial_step = 0.0;
   std::vector<int> root_directions;  // one per root function: +1, -1 or 0
+  // Band LU over these half-bandwidths (CVODE's banded difference-quotient Jacobian: upper +
+  // lower + 1 right-hand sides per Jacobian); -1: dense LU.
+  int band_upper = -1, band_lower = -1;
 };
 
 class CvodeIntegrator {

@@ -66,15 +66,19 @@ void EventInstant::init_block(int b, std::vector<char>& done) {
   done[b] = 1;
   const FlatBlock& fb = ev_.block(b);
   EventContext ec = ev_.event_context(b);
+  ev_.changed = false;
   ev_.guarded(b, [&] { fb.block->initialize(ec); });
-  if (fb.block->num_discrete_states() > 0 || fb.block->num_states() > 0) ev_.eval_outputs(false);
+  // Only a block that set its states changes what later blocks see (evaluating everything after
+  // every block made the start quadratic in the size of the model).
+  if (ev_.changed) ev_.eval_outputs(false);
+  ev_.changed = false;
   ev_.nonfinite.clear();
 }
 
 void EventInstant::start(double t0) {
   ev_.set_frame(t0, ev_.x.data());
-  // Initialise in evaluation order with the inputs available, re-evaluating after blocks with
-  // discrete states (modes), so that e.g. a Saturation starts in the mode its input implies.
+  // Initialise in evaluation order with the inputs available, re-evaluating after blocks that
+  // set states (modes), so that e.g. a Saturation starts in the mode its input implies.
   ev_.eval_outputs(false);
   ev_.nonfinite.clear();
   std::vector<char> done(ev_.model().blocks().size(), 0);

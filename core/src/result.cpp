@@ -93,17 +93,18 @@ void Result::write_json(std::ostream& os) const {
   }
   Json ev = Json::array();
   for (const auto& e : events) ev.push_back({{"t", e.t}, {"block", e.block}, {"what", e.what}});
-  const Json st = {{"steps", stats.steps},
-                   {"rhs_evals", stats.rhs_evals},
-                   {"jac_evals", stats.jac_evals},
-                   {"root_evals", stats.root_evals},
-                   {"error_test_failures", stats.error_test_failures},
-                   {"nonlinear_iterations", stats.nonlinear_iterations},
-                   {"nonlinear_failures", stats.nonlinear_failures},
-                   {"zero_crossings", stats.zero_crossings},
-                   {"time_events", stats.time_events},
-                   {"sample_hits", stats.sample_hits},
-                   {"reinits", stats.reinits}};
+  Json st = {{"steps", stats.steps},
+             {"rhs_evals", stats.rhs_evals},
+             {"jac_evals", stats.jac_evals},
+             {"root_evals", stats.root_evals},
+             {"error_test_failures", stats.error_test_failures},
+             {"nonlinear_iterations", stats.nonlinear_iterations},
+             {"nonlinear_failures", stats.nonlinear_failures},
+             {"zero_crossings", stats.zero_crossings},
+             {"time_events", stats.time_events},
+             {"sample_hits", stats.sample_hits},
+             {"reinits", stats.reinits}};
+  st["linear_solver"] = linear_solver;
   Json out = {{"t", t}, {"signals", sig}, {"events", ev}, {"stats", st}, {"ok", ok}};
   if (!ok) out["error"] = error;
   os << out.dump() << "\n";

@@ -15,6 +15,14 @@ const ParamTable<SimOptions>& sim_option_table() {
           .choice("solver", &S::method,
                   "bdf: BDF with Newton and dense LU (stiff); adams: Adams-Moulton (non-stiff)",
                   {{"bdf", Method::Bdf}, {"adams", Method::Adams}})
+          .choice("linear_solver", &S::linear_solver,
+                  "Newton's linear solver: dense LU; band LU over the Jacobian's band, which "
+                  "the structure of the model gives (O(N) per Jacobian for chains and "
+                  "side-by-side loops); auto: band for models of 64 states or more whose band "
+                  "is at most a quarter of them, dense otherwise",
+                  {{"auto", LinearSolver::Auto},
+                   {"dense", LinearSolver::Dense},
+                   {"band", LinearSolver::Band}})
           .number("rtol", &S::rtol, "", "relative tolerance", check::open_interval(0, 1))
           .number("atol", &S::atol, "",
                   "absolute tolerance; 0 is a pure relative tolerance, which CVODE refuses once "

@@ -10,6 +10,7 @@
 #include "blocksim/errors.hpp"
 #include "cvode_integrator.hpp"
 #include "event_instant.hpp"
+#include "jacobian_structure.hpp"
 #include "model_eval.hpp"
 #include "output_log.hpp"
 #include "run_guards.hpp"
@@ -61,6 +62,7 @@ class Run final : public OdeSystem {
       ev_.guarded(b, [&] { m.blocks()[b].block->on_step_accepted(ev_.context(b), ev_.work(b)); });
   }
   void start_integrator(double t0);
+  void choose_linear_solver(const Model& m, IntegratorSettings& is);
   void loop();
 
   SimOptions opt_;
@@ -73,6 +75,21 @@ class Run final : public OdeSystem {
   std::unique_ptr<CvodeIntegrator> integ_;
   long steps_ = 0;  // internal steps at the previous return
 };
+
+// Band when asked, or (auto) when the model is not small and its band is narrow: then a
+// Jacobian costs upper + lower + 1 right-hand sides and an LU O(N band^2), not N and O(N^3).
+void Run::choose_linear_solver(const Model& m, IntegratorSettings& is) {
+  const int n = std::max(1, m.num_states());
+  result_.linear_solver = "dense";
+  if (opt_.method != Method::Bdf || opt_.linear_solver == LinearSolver::Dense) return;
+  const JacobianBand band = jacobian_band(m);
+  const bool narrow = n >= 64 && 4 * (band.upper + band.lower + 1) <= n;
+  if (opt_.linear_solver == LinearSolver::Auto && !narrow) return;
+  is.band_upper = std::min(band.upper, n - 1);
+  is.band_lower = std::min(band.lower, n - 1);
+  result_.linear_solver = "band (upper " + std::to_string(is.band_upper) + ", lower " +
+                          std::to_string(is.band_lower) + ")";
+}
 
 void Run::start_integrator(double t0) {
   const Model& m = ev_.model();
@@ -93,6 +110,7 @@ void Run::start_integrator(double t0) {
   check_step_budget(m, opt_, hmax, limiter);
   is.max_step = std::isfinite(hmax) ? hmax : 0.0;
   is.initial_step = opt_.initial_step;
+  choose_linear_solver(m, is);
   for (const auto& fb : m.blocks())
     for (const auto& z : fb.block->zero_crossings())
       is.root_directions.push_back(static_cast<int>(z.direction));

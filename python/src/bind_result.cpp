@@ -63,7 +63,13 @@ void bind_result(py::module_& m) {
           },
           "names of the logged signals")
       .def_property_readonly(
-          "stats", [](const Result& r) { return stats_dict(r.stats); }, "solver statistics")
+          "stats",
+          [](const Result& r) {
+            py::dict d = stats_dict(r.stats);
+            d["linear_solver"] = r.linear_solver;
+            return d;
+          },
+          "solver statistics (and the linear solver used)")
       .def_property_readonly(
           "events",
           [](const Result& r) {

@@ -14,14 +14,7 @@ using namespace blocksim;
 
 namespace {
 
-SimOptions tight(double t_end, double output_step) {
-  SimOptions opt;
-  opt.t_end = t_end;
-  opt.output_step = output_step;
-  opt.rtol = 1e-10;
-  opt.atol = 1e-12;
-  return opt;
-}
+SimOptions tight(double t_end, double output_step) { return tight_options(t_end, output_step); }
 
 }  // namespace
 

@@ -105,14 +105,7 @@ Diagram first_order(double tau, double t_step, double final, bool with_derivativ
   return d;
 }
 
-SimOptions tight(double t_end) {
-  SimOptions o;
-  o.t_end = t_end;
-  o.output_step = t_end / 100;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  return o;
-}
+SimOptions tight(double t_end) { return tight_options(t_end, t_end / 100); }
 
 double last(const Result& r, const std::string& port) { return r.column("si." + port).back(); }
 

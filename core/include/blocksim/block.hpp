@@ -102,7 +102,8 @@ class Block {
   // so it must depend only on its states and inputs (change no Work).
   virtual void on_sample_hit(int sample, EventContext& ctx) const;
   // Called once at the start time, in evaluation order, with the inputs computed from the
-  // initial states: set modes and discrete states that depend on them.
+  // initial states: set modes and discrete states that depend on them (through x_mut/xd_mut;
+  // the outputs are evaluated again after a block that does, for the blocks that follow).
   virtual void initialize(EventContext& ctx) const;
   // Called at the start, after every accepted solver step and again after every event (so a
   // jump appears as two calls at the same time), only when the block asked for it. It may change

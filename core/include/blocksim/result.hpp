@@ -58,6 +58,7 @@ class Result {
   SolverStats stats;
   bool ok = true;
   std::string error;  // the message when !ok; the data is what was logged before the failure
+  std::string linear_solver;  // what Newton's iteration used: "dense" or "band (upper U, lower L)"
 
   bool has(const std::string& name) const;
   const Series& get(const std::string& name) const;  // throws DiagramError with a hint

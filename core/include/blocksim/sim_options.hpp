@@ -12,11 +12,15 @@
 namespace blocksim {
 
 enum class Method { Bdf, Adams };
+// The linear solver of BDF's Newton iteration. Auto: band when the model's Jacobian structure
+// is a narrow band (Model::jacobian_band) and the model is not small, dense otherwise.
+enum class LinearSolver { Auto, Dense, Band };
 
 struct SimOptions {
   double t_start = 0.0;
   double t_end = 10.0;
   Method method = Method::Bdf;  // BDF + Newton + dense LU (stiff), or Adams-Moulton
+  LinearSolver linear_solver = LinearSolver::Auto;
   double rtol = 1e-6;
   double atol = 1e-8;
   double max_step = 0.0;      // 0: unlimited (blocks may still limit it)

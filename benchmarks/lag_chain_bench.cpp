@@ -1,0 +1,143 @@
+// Large diagrams: a chain of N first-order lags 1/(s + 1) (TransferFunction blocks) driven by a
+// unit step, t in [0, 10] s, 101 outputs of the last lag, rtol 1e-6, atol 1e-9, BDF, for
+// N = 10, 100, 1000, 10000; against a hand-written C++ program that calls CVODE directly with
+// a band linear solver (upper 0, lower 1) on the same equations x_i' = x_{i-1} - x_i. Prints
+// the compile time, the run time, steps, RHS and Jacobian evaluations of each, the ratio, and
+// the growth exponent of the run time from N = 1000 to 10000.
+//
+//   bench_lag_chain [repetitions]
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunmatrix/sunmatrix_band.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "blocksim/diagram.hpp"
+#include "blocksim/model.hpp"
+#include "blocksim/simulator.hpp"
+#include "timing.hpp"
+
+namespace {
+
+using bench::clock_type;
+using bench::median;
+using bench::seconds_since;
+
+blocksim::Diagram chain(int n) {
+  blocksim::Diagram d;
+  d.add("Step", "ref", {{"time", 0.0}});
+  std::string prev = "ref.y";
+  for (int i = 1; i <= n; ++i) {
+    const std::string name = "lag" + std::to_string(i);
+    d.add("TransferFunction", name, {{"num", {1.0}}, {"den", {1.0, 1.0}}});
+    d.connect(prev, name + ".u");
+    prev = name + ".y";
+  }
+  return d;
+}
+
+struct Hand {
+  double last = 0;
+  long steps = 0, rhs = 0, jac = 0;
+};
+
+int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
+  const long n = *static_cast<const long*>(data);
+  const double* x = N_VGetArrayPointer(y);
+  double* dx = N_VGetArrayPointer(ydot);
+  dx[0] = 1.0 - x[0];
+  for (long i = 1; i < n; ++i) dx[i] = x[i - 1] - x[i];
+  return 0;
+}
+
+void check(int flag) {
+  if (flag < 0) throw std::runtime_error("CVODE failed");
+}
+
+Hand handwritten(long n) {
+  SUNContext ctx;
+  check(SUNContext_Create(nullptr, &ctx));
+  N_Vector y = N_VNew_Serial(n, ctx);
+  N_VConst(0.0, y);
+  void* mem = CVodeCreate(CV_BDF, ctx);
+  check(CVodeInit(mem, rhs, 0.0, y));
+  check(CVodeSetUserData(mem, &n));
+  check(CVodeSStolerances(mem, 1e-6, 1e-9));
+  SUNMatrix a = SUNBandMatrix(n, 0, 1, ctx);
+  SUNLinearSolver ls = SUNLinSol_Band(y, a, ctx);
+  check(CVodeSetLinearSolver(mem, ls, a));
+  check(CVodeSetMaxNumSteps(mem, 100000));
+  Hand h;
+  sunrealtype t = 0;
+  for (int k = 1; k <= 100; ++k) {
+    check(CVode(mem, 0.1 * k, y, &t, CV_NORMAL));
+    h.last = N_VGetArrayPointer(y)[n - 1];
+  }
+  long nfe = 0, nfels = 0;
+  CVodeGetNumSteps(mem, &h.steps);
+  CVodeGetNumRhsEvals(mem, &nfe);
+  CVodeGetNumLinRhsEvals(mem, &nfels);
+  CVodeGetNumJacEvals(mem, &h.jac);
+  h.rhs = nfe + nfels;
+  CVodeFree(&mem);
+  SUNLinSolFree(ls);
+  SUNMatDestroy(a);
+  N_VDestroy(y);
+  SUNContext_Free(&ctx);
+  return h;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  std::printf(
+      "chain of N lags 1/(s+1), step input, t = [0, 10] s, 101 outputs, rtol 1e-6, "
+      "atol 1e-9, median of %d\n",
+      reps);
+  std::printf("%7s %10s %10s %10s %7s %8s %5s %7s %8s %5s %9s\n", "N", "compile", "blocksim",
+              "hand", "ratio", "steps", "jac", "rhs", "h.steps", "h.jac", "solver");
+  double t1000 = 0, t10000 = 0;
+  for (int n : {10, 100, 1000, 10000}) {
+    const blocksim::Diagram d = chain(n);
+    std::vector<double> tc, te, th;
+    blocksim::Result r;
+    Hand h;
+    blocksim::SimOptions o;
+    o.t_end = 10;
+    o.output_step = 0.1;
+    o.rtol = 1e-6;
+    o.atol = 1e-9;
+    o.log = {"lag" + std::to_string(n) + ".y"};
+    for (int k = 0; k < reps; ++k) {
+      auto t0 = clock_type::now();
+      const blocksim::Model m(d);
+      tc.push_back(seconds_since(t0));
+      t0 = clock_type::now();
+      r = blocksim::simulate(m, o);
+      te.push_back(seconds_since(t0));
+      t0 = clock_type::now();
+      h = handwritten(n);
+      th.push_back(seconds_since(t0));
+    }
+    const double e = median(te), hw = median(th);
+    if (n == 1000) t1000 = e;
+    if (n == 10000) t10000 = e;
+    std::printf("%7d %9.4fs %9.4fs %9.4fs %7.3f %8ld %5ld %7ld %8ld %5ld  %s\n", n, median(tc), e,
+                hw, e / hw, r.stats.steps, r.stats.jac_evals, r.stats.rhs_evals, h.steps, h.jac,
+                r.linear_solver.c_str());
+    const double diff = std::fabs(r.column(o.log[0]).back() - h.last);
+    if (diff > 1e-5) std::printf("  (last output differs by %.2e)\n", diff);
+  }
+  std::printf("growth exponent of the run time from N = 1000 to 10000: %.3f\n",
+              std::log(t10000 / t1000) / std::log(10.0));
+  return 0;
+}
