@@ -8,6 +8,7 @@
 #include <set>
 #include <string_view>
 
+#include "blocksim/diagram_file.hpp"
 #include "blocksim/ensemble/random.hpp"
 
 namespace blocksim {
@@ -87,8 +88,14 @@ std::vector<Json> parse_values(const std::string& text_in) {
   if (text.empty())
     throw ParamError("", where + ": empty", "write a value, a list [1, 2] or a range 1:2:11");
   if (text.front() == '[') {
-    const Json list = Json::parse(text, nullptr, false);
-    if (list.is_discarded() || !list.is_array())
+    Json list;
+    try {  // the strict reader: nesting depth, duplicate keys and number range are limited
+      list = parse_json_text(std::string(text), where);
+    } catch (const Error& e) {
+      throw ParamError("", std::string(e.what()) + " (not a valid JSON list)",
+                       "write a list as [1, 2.5, 4], array values as [[1, 2], [1, 3]]");
+    }
+    if (!list.is_array())
       throw ParamError("", where + ": not a valid JSON list",
                        "write a list as [1, 2.5, 4], array values as [[1, 2], [1, 3]]");
     if (list.empty())

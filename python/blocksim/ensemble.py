@@ -34,14 +34,13 @@ STEP_OPTIONS = [o["name"] for o in STEPINFO_OPTIONS]
 
 # --- distributions (their text is what the C++ generator parses: blocksim.ensemble.cases) ---
 
-@dataclasses.dataclass(frozen=True)
-class Uniform:
-    """Uniform on [a, b]."""
-    a: float
-    b: float
+class _Distribution:
+    """A distribution's text is its engine name and its fields, in order: "uniform(a, b)"."""
+    _name = ""
 
     def spec(self) -> str:
-        return f"uniform({self.a!r}, {self.b!r})"
+        args = ", ".join(repr(getattr(self, f.name)) for f in dataclasses.fields(self))
+        return f"{self._name}({args})"
 
     def quantile(self, u: float) -> float:
         """The inverse CDF at u in (0, 1), as the engine computes it."""
@@ -49,41 +48,37 @@ class Uniform:
 
 
 @dataclasses.dataclass(frozen=True)
-class Normal:
+class Uniform(_Distribution):
+    """Uniform on [a, b]."""
+    a: float
+    b: float
+    _name = "uniform"
+
+
+@dataclasses.dataclass(frozen=True)
+class Normal(_Distribution):
     """Normal with mean and standard deviation."""
     mean: float
     std: float
-
-    def spec(self) -> str:
-        return f"normal({self.mean!r}, {self.std!r})"
-
-    quantile = Uniform.quantile
+    _name = "normal"
 
 
 @dataclasses.dataclass(frozen=True)
-class LogUniform:
+class LogUniform(_Distribution):
     """log x uniform on [log a, log b] (0 < a < b)."""
     a: float
     b: float
-
-    def spec(self) -> str:
-        return f"loguniform({self.a!r}, {self.b!r})"
-
-    quantile = Uniform.quantile
+    _name = "loguniform"
 
 
 @dataclasses.dataclass(frozen=True)
-class TruncatedNormal:
+class TruncatedNormal(_Distribution):
     """Normal(mean, std) restricted to [lo, hi]."""
     mean: float
     std: float
     lo: float
     hi: float
-
-    def spec(self) -> str:
-        return f"truncnormal({self.mean!r}, {self.std!r}, {self.lo!r}, {self.hi!r})"
-
-    quantile = Uniform.quantile
+    _name = "truncnormal"
 
 
 Distribution = Union[Uniform, Normal, LogUniform, TruncatedNormal]

@@ -334,3 +334,8 @@ TEST(CasesCsv, OnlyRegularCsvFilesAreRead) {
                    "not a regular file");
   EXPECT_THROW_MSG(read_case_csv("cases.parquet"), ParamError, "Parquet", "blocksim.sweep");
 }
+
+TEST(CasesValues, DeeplyNestedListsAreRefusedNotRecursedInto) {
+  const std::string deep = std::string(100000, '[') + "1" + std::string(100000, ']');
+  EXPECT_THROW_MSG(parse_values(deep), ParamError, "not a valid JSON list");
+}
