@@ -16,7 +16,7 @@ option(BLOCKSIM_BUILD_PYTHON "Build the Python module blocksim._core (set by pip
 option(BLOCKSIM_FUZZ "Build the libFuzzer targets (tests/fuzz/; clang only, ASan+UBSan)" OFF)
 
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
-             sunmatrixband sunlinsolband)
+             sunmatrixband sunlinsolband sunmatrixsparse sunlinsolklu)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(muparser REQUIRED)

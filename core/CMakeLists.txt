@@ -26,6 +26,7 @@ add_library(blocksim SHARED
   src/plugin.cpp
   src/rebind.cpp
   src/jacobian_structure.cpp
+  src/jacobian.cpp
 )
 add_library(blocksim::blocksim ALIAS blocksim)
 target_include_directories(blocksim PUBLIC
@@ -35,6 +36,7 @@ target_link_libraries(blocksim
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband
+          SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu
           muparser::muparser ${CMAKE_DL_LIBS} blocksim_warnings)
 set_target_properties(blocksim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include "blocksim/sim_options.hpp"
 
@@ -29,4 +32,15 @@ inline blocksim::SimOptions tight_options(double t_end, double output_step, doub
   o.rtol = rtol;
   o.atol = atol;
   return o;
+}
+
+// Every shipped diagram file (diagrams/**.json, not the subsystem files they use), sorted.
+inline std::vector<std::string> shipped_diagrams() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(
+           std::string(BLOCKSIM_SOURCE_DIR) + "/diagrams"))
+    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "subsystems")
+      out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
 }

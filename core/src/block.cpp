@@ -1,5 +1,6 @@
 #include "blocksim/block.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -31,6 +32,58 @@ void Block::on_sample_hit(int, EventContext&) const {}
 void Block::initialize(EventContext&) const {}
 void Block::on_step_accepted(const Context&, Work&) const {}
 std::unique_ptr<Work> Block::make_work() const { return nullptr; }
+void Block::calc_partials(const Context&, double*) const {}
+
+std::vector<Partial> Block::jacobian_pattern() const {
+  if (declares_pattern_) return partials_;
+  std::vector<Partial> all;
+  const int nx = num_states();
+  auto depends_on_all = [&](int of_port, int of_index, const std::vector<int>& inputs) {
+    for (int j = 0; j < nx; ++j) all.push_back({of_port, of_index, -1, j});
+    for (int q : inputs)
+      for (int k = 0; k < inputs_[q].width; ++k) all.push_back({of_port, of_index, q, k});
+  };
+  std::vector<int> every_input;
+  for (std::size_t q = 0; q < inputs_.size(); ++q) every_input.push_back(static_cast<int>(q));
+  for (int i = 0; i < nx; ++i) depends_on_all(-1, i, every_input);
+  for (std::size_t p = 0; p < outputs_.size(); ++p)
+    for (int k = 0; k < outputs_[p].width; ++k)
+      depends_on_all(static_cast<int>(p), k, outputs_[p].feedthrough);
+  return all;
+}
+
+int Block::declare_partial(Of of, Wrt wrt) {
+  auto fail = [](const std::string& what) {
+    throw DiagramError("declare_partial: " + what,
+                       "declare ports and states before the partials that name them");
+  };
+  const int n_out = static_cast<int>(outputs_.size()), n_in = static_cast<int>(inputs_.size());
+  if (of.port < -1 || of.port >= n_out) fail("no output port " + std::to_string(of.port));
+  const int of_size = of.port < 0 ? num_states() : outputs_[of.port].width;
+  if (of.index < 0 || of.index >= of_size)
+    fail((of.port < 0 ? "no derivative " : "no element ") + std::to_string(of.index));
+  if (wrt.port < -1 || wrt.port >= n_in) fail("no input port " + std::to_string(wrt.port));
+  const int wrt_size = wrt.port < 0 ? num_states() : inputs_[wrt.port].width;
+  if (wrt.index < 0 || wrt.index >= wrt_size)
+    fail((wrt.port < 0 ? "no state " : "no input element ") + std::to_string(wrt.index));
+  if (of.port >= 0 && wrt.port >= 0) {
+    const auto& ft = outputs_[of.port].feedthrough;
+    if (std::find(ft.begin(), ft.end(), wrt.port) == ft.end())
+      fail("output \"" + outputs_[of.port].name + "\" reads input \"" + inputs_[wrt.port].name +
+           "\", which is not in its feedthrough");
+  }
+  declares_pattern_ = true;
+  partials_.push_back({of.port, of.index, wrt.port, wrt.index});
+  return static_cast<int>(partials_.size()) - 1;
+}
+
+int Block::declare_diagonal(Of of, Wrt wrt, int count) {
+  const int first = static_cast<int>(partials_.size());
+  for (int k = 0; k < count; ++k)
+    declare_partial({of.port, of.index + k}, {wrt.port, wrt.index + k});
+  declares_pattern_ = true;
+  return first;
+}
 
 int Block::add_input(std::string name, int width, bool optional) {
   if (width < 1)

@@ -5,9 +5,12 @@
 #include <sundials/sundials_version.h>
 #include <sunlinsol/sunlinsol_band.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -30,6 +33,19 @@ struct CvodeCallbacks {
     auto* self = static_cast<CvodeIntegrator*>(user);
     try {
       return self->system_.roots(t, N_VGetArrayPointer(y), g);
+    } catch (...) {
+      self->pending_ = std::current_exception();
+      return -1;
+    }
+  }
+  static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector,
+                      N_Vector, N_Vector) {
+    auto* self = static_cast<CvodeIntegrator*>(user);
+    try {
+      const int flag = self->system_.jacobian(t, N_VGetArrayPointer(y), N_VGetArrayPointer(fy),
+                                              self->jac_values_.data());
+      if (flag == 0) self->fill_matrix(J);
+      return flag;
     } catch (...) {
       self->pending_ = std::current_exception();
       return -1;
@@ -110,16 +126,31 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, int n, double t0, const doub
   check(CVodeInit(mem_, &CvodeCallbacks::rhs, t0, BS_Y), "CVodeInit");
   check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
   check(CVodeSStolerances(mem_, s.rtol, s.atol), "CVodeSStolerances");
-  if (s.band_upper >= 0 && s.band_lower >= 0) {
-    a_ = SUNBandMatrix(n, s.band_upper, s.band_lower, BS_CTX);
-    ls_ = SUNLinSol_Band(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
-  } else {
-    a_ = SUNDenseMatrix(n, n, BS_CTX);
-    ls_ = SUNLinSol_Dense(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
+  matrix_ = s.matrix;
+  if (s.jacobian) {
+    pattern_ = *s.jacobian;
+    jac_values_.assign(static_cast<std::size_t>(std::max(1, pattern_.nnz())), 0.0);
+  } else if (s.matrix == MatrixKind::Sparse) {
+    throw SolverError("the sparse linear solver needs the model's Jacobian", "", t0);
+  }
+  switch (s.matrix) {
+    case MatrixKind::Band:
+      a_ = SUNBandMatrix(n, s.band_upper, s.band_lower, BS_CTX);
+      ls_ = SUNLinSol_Band(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
+      break;
+    case MatrixKind::Sparse:
+      a_ = SUNSparseMatrix(n, n, std::max(1, pattern_.nnz()), CSC_MAT, BS_CTX);
+      ls_ = a_ ? SUNLinSol_KLU(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX) : nullptr;
+      break;
+    case MatrixKind::Dense:
+      a_ = SUNDenseMatrix(n, n, BS_CTX);
+      ls_ = SUNLinSol_Dense(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
+      break;
   }
   if (!a_ || !ls_) throw SolverError("creating the linear solver failed", "", t0);
   check(CVodeSetLinearSolver(mem_, static_cast<SUNLinearSolver>(ls_), static_cast<SUNMatrix>(a_)),
         "CVodeSetLinearSolver");
+  if (s.jacobian) check(CVodeSetJacFn(mem_, &CvodeCallbacks::jacobian), "CVodeSetJacFn");
   if (s.max_step > 0) check(CVodeSetMaxStep(mem_, s.max_step), "CVodeSetMaxStep");
   if (s.initial_step > 0) check(CVodeSetInitStep(mem_, s.initial_step), "CVodeSetInitStep");
   // Per call in normal mode; the run's total is counted by the simulator.
@@ -143,6 +174,42 @@ CvodeIntegrator::~CvodeIntegrator() {
   if (sunctx_) {
     SUNContext ctx = BS_CTX;
     SUNContext_Free(&ctx);
+  }
+}
+
+// The pattern's values into CVODE's matrix; entries outside the pattern are zero.
+void CvodeIntegrator::fill_matrix(void* matrix) const {
+  SUNMatrix J = static_cast<SUNMatrix>(matrix);
+  const double* v = jac_values_.data();
+  const int n = pattern_.n;
+  switch (matrix_) {
+    case MatrixKind::Dense:
+      SUNMatZero(J);
+      for (int j = 0; j < n; ++j) {
+        sunrealtype* col = SUNDenseMatrix_Column(J, j);
+        for (int k = pattern_.col_start[j]; k < pattern_.col_start[j + 1]; ++k)
+          col[pattern_.row[k]] = v[k];
+      }
+      break;
+    case MatrixKind::Band:
+      SUNMatZero(J);
+      for (int j = 0; j < n; ++j) {
+        sunrealtype* col = SUNBandMatrix_Column(J, j);
+        for (int k = pattern_.col_start[j]; k < pattern_.col_start[j + 1]; ++k)
+          SM_COLUMN_ELEMENT_B(col, pattern_.row[k], j) = v[k];
+      }
+      break;
+    case MatrixKind::Sparse: {  // the pattern is written every time: CVODE zeroes it first
+      sunindextype* ptr = SUNSparseMatrix_IndexPointers(J);
+      sunindextype* idx = SUNSparseMatrix_IndexValues(J);
+      sunrealtype* data = SUNSparseMatrix_Data(J);
+      for (int j = 0; j <= n; ++j) ptr[j] = pattern_.col_start[j];
+      for (int k = 0; k < pattern_.nnz(); ++k) {
+        idx[k] = pattern_.row[k];
+        data[k] = v[k];
+      }
+      break;
+    }
   }
 }
 

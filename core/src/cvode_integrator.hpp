@@ -1,6 +1,7 @@
 // The only place that includes SUNDIALS. Wraps one CVODE instance: BDF or Adams, Newton with a
-// dense or band direct linear solver, root finding, stop times and dense output. Exceptions never
-// cross CVODE's C frames: callbacks store them and return -1; step() rethrows.
+// dense, band or sparse (KLU) direct linear solver and the system's own Jacobian or CVODE's
+// difference quotients, root finding, stop times and dense output. Exceptions never cross
+// CVODE's C frames: callbacks store them and return -1; step() rethrows.
 #pragma once
 
 #include <exception>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "blocksim/result.hpp"
+#include "jacobian_structure.hpp"
 
 namespace blocksim {
 
@@ -18,7 +20,11 @@ class OdeSystem {
   virtual ~OdeSystem() = default;
   virtual int rhs(double t, const double* x, double* dx) = 0;
   virtual int roots(double t, const double* x, double* g) = 0;
+  // df/dx at (t, x), fx = f(t, x), as values of IntegratorSettings::jacobian's entries.
+  virtual int jacobian(double, const double*, const double*, double*) { return -1; }
 };
+
+enum class MatrixKind { Dense, Band, Sparse };
 
 struct IntegratorSettings {
   bool bdf = true;
@@ -27,9 +33,12 @@ struct IntegratorSettings {
   double max_step = 0.0;
   double initial_step = 0.0;
   std::vector<int> root_directions;  // one per root function: +1, -1 or 0
-  // Band LU over these half-bandwidths (CVODE's banded difference-quotient Jacobian: upper +
-  // lower + 1 right-hand sides per Jacobian); -1: dense LU.
-  int band_upper = -1, band_lower = -1;
+  // Newton's matrix: dense LU, band LU over these half-bandwidths, or KLU over the pattern.
+  MatrixKind matrix = MatrixKind::Dense;
+  int band_upper = 0, band_lower = 0;
+  // The Jacobian's pattern when OdeSystem::jacobian() gives it (required for Sparse); nullptr:
+  // CVODE's difference quotients (n right-hand sides per Jacobian dense, upper + lower + 1 band).
+  const sim::CscPattern* jacobian = nullptr;
 };
 
 class CvodeIntegrator {
@@ -76,6 +85,10 @@ class CvodeIntegrator {
   SolverStats carried_;  // counters of previous re-initialisations
   mutable std::exception_ptr pending_;
   std::string last_message_;
+  sim::CscPattern pattern_;         // of the system's Jacobian, when it gives one
+  std::vector<double> jac_values_;  // its values, in pattern order
+  MatrixKind matrix_ = MatrixKind::Dense;
+  void fill_matrix(void* J) const;
 
   friend struct CvodeCallbacks;
 };

@@ -1,61 +1,70 @@
 #include "jacobian_structure.hpp"
 
 #include <algorithm>
-#include <climits>
-#include <vector>
 
 namespace blocksim::sim {
-namespace {
 
-struct Hull {  // [lo, hi] of state indices; empty when lo > hi
-  int lo = INT_MAX, hi = INT_MIN;
-  void add(int a, int b) {
-    lo = std::min(lo, a);
-    hi = std::max(hi, b);
+CscPattern pattern_from_rows(int n, const std::vector<int>& row_start,
+                             const std::vector<int>& cols) {
+  CscPattern p;
+  p.n = n;
+  // Counting sort by column (rows come out ascending within each column); the diagonal is added
+  // where a row does not have it.
+  std::vector<int> count(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<char> has_diag(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i)
+    for (int k = row_start[i]; k < row_start[i + 1]; ++k) {
+      ++count[cols[k] + 1];
+      if (cols[k] == i) has_diag[i] = 1;
+    }
+  for (int i = 0; i < n; ++i)
+    if (!has_diag[i]) ++count[i + 1];
+  for (int j = 0; j < n; ++j) count[j + 1] += count[j];
+  p.col_start = count;
+  p.row.assign(static_cast<std::size_t>(count[n]), 0);
+  std::vector<int> next(count.begin(), count.end() - 1);
+  for (int i = 0; i < n; ++i) {
+    for (int k = row_start[i]; k < row_start[i + 1]; ++k) p.row[next[cols[k]]++] = i;
+    if (!has_diag[i]) p.row[next[i]++] = i;
   }
-  void add(const Hull& h) {
-    if (h.lo <= h.hi) add(h.lo, h.hi);
-  }
-};
-
-Hull own_states(const FlatBlock& fb) {
-  Hull h;
-  const int nx = fb.block->num_states();
-  if (nx > 0) h.add(fb.slots.x_offset, fb.slots.x_offset + nx - 1);
-  return h;
+  return p;
 }
 
-}  // namespace
-
-JacobianBand jacobian_band(const Model& m) {
-  const auto& sched = m.schedule();
-  // Signal offset -> the hull of the output that starts there.
-  std::vector<int> step_at(static_cast<std::size_t>(m.signal_size()) + 1, -1);
-  std::vector<Hull> hull(sched.size());
-  auto input_hull = [&](const FlatBlock& fb, int q, Hull& h) {
-    if (!fb.slots.input_connected[q]) return;
-    const int k = step_at[fb.slots.input_offsets[q]];
-    if (k >= 0) h.add(hull[k]);
-  };
-  for (std::size_t k = 0; k < sched.size(); ++k) {  // drivers come first along feedthrough
-    const FlatBlock& fb = m.blocks()[sched[k].block];
-    Hull h = own_states(fb);
-    for (int q : fb.block->outputs()[sched[k].port].feedthrough) input_hull(fb, q, h);
-    hull[k] = h;
-    step_at[fb.slots.output_offsets[sched[k].port]] = static_cast<int>(k);
-  }
-  JacobianBand band;
-  for (int b : m.state_blocks()) {
-    const FlatBlock& fb = m.blocks()[b];
-    Hull h = own_states(fb);
-    for (std::size_t q = 0; q < fb.block->inputs().size(); ++q)
-      input_hull(fb, static_cast<int>(q), h);
-    for (int i = fb.slots.x_offset; i < fb.slots.x_offset + fb.block->num_states(); ++i) {
-      band.upper = std::max(band.upper, h.hi - i);
-      band.lower = std::max(band.lower, i - h.lo);
+JacobianBand band_of(const CscPattern& p) {
+  JacobianBand b;
+  for (int j = 0; j < p.n; ++j)
+    for (int k = p.col_start[j]; k < p.col_start[j + 1]; ++k) {
+      b.upper = std::max(b.upper, j - p.row[k]);
+      b.lower = std::max(b.lower, p.row[k] - j);
     }
+  return b;
+}
+
+std::vector<int> colour_columns(const CscPattern& p, int& count) {
+  const int n = p.n;
+  // Rows -> columns (the transpose), to find the columns that share a row with column j.
+  std::vector<int> row_start(static_cast<std::size_t>(n) + 1, 0), cols(p.row.size());
+  for (int r : p.row) ++row_start[r + 1];
+  for (int i = 0; i < n; ++i) row_start[i + 1] += row_start[i];
+  std::vector<int> next(row_start.begin(), row_start.end() - 1);
+  for (int j = 0; j < n; ++j)
+    for (int k = p.col_start[j]; k < p.col_start[j + 1]; ++k) cols[next[p.row[k]]++] = j;
+
+  std::vector<int> colour(static_cast<std::size_t>(n), -1);
+  std::vector<int> forbidden_for(static_cast<std::size_t>(n) + 1, -1);  // colour -> column
+  count = 0;
+  for (int j = 0; j < n; ++j) {
+    for (int k = p.col_start[j]; k < p.col_start[j + 1]; ++k) {
+      const int r = p.row[k];
+      for (int m = row_start[r]; m < row_start[r + 1]; ++m)
+        if (colour[cols[m]] >= 0) forbidden_for[colour[cols[m]]] = j;
+    }
+    int c = 0;
+    while (forbidden_for[c] == j) ++c;
+    colour[j] = c;
+    count = std::max(count, c + 1);
   }
-  return band;
+  return colour;
 }
 
 }  // namespace blocksim::sim

@@ -1,21 +1,38 @@
-// The structure of the Jacobian df/dx of a compiled model (internal to the simulator), from
-// what blocks declare: each block's derivatives depend on all its continuous states and all
-// its inputs, each output on all the block's states and the inputs it feeds through. Composed
-// along the evaluation order in time linear in the size of the model. Conservative: every
-// entry that can be nonzero is inside.
+// Sparsity patterns of Jacobians (internal to the simulator): compressed columns, the band a
+// pattern spans, and the column colouring that lets one directional derivative give several
+// columns at once.
 #pragma once
 
-#include "blocksim/model.hpp"
+#include <vector>
 
 namespace blocksim::sim {
 
-// Row i of df/dx has its entries in columns [i - lower, i + upper].
+// An n x n pattern in compressed sparse columns: the rows of column j are
+// row[col_start[j] .. col_start[j + 1]), ascending.
+struct CscPattern {
+  int n = 0;
+  std::vector<int> col_start{0};
+  std::vector<int> row;
+  int nnz() const { return static_cast<int>(row.size()); }
+};
+
+// Builds the pattern whose row i has the entries cols[row_start[i] .. row_start[i + 1]) (any
+// order, no duplicates), plus the whole diagonal (which CVODE's I - gamma J fills anyway, and
+// which KLU needs in the pattern to form it in place). Linear in n + nnz.
+CscPattern pattern_from_rows(int n, const std::vector<int>& row_start,
+                             const std::vector<int>& cols);
+
+// Row i of the pattern has its entries in columns [i - lower, i + upper].
 struct JacobianBand {
   int upper = 0;
   int lower = 0;
 };
+JacobianBand band_of(const CscPattern& p);
 
-// The band, from interval hulls of the state indices each signal depends on.
-JacobianBand jacobian_band(const Model& model);
+// Curtis-Powell-Reid: colours columns so that no two columns of one colour share a row, greedily
+// in column order. Then J times the sum of one colour's unit vectors holds each of those
+// columns' entries in its own rows. Returns the colour of each column; `count` gets the number
+// of colours (2 for a chain, the largest loop's state count for loops side by side, n if dense).
+std::vector<int> colour_columns(const CscPattern& p, int& count);
 
 }  // namespace blocksim::sim

@@ -80,6 +80,12 @@ std::vector<int> ModelEval::evaluation_order() const {
   return order;
 }
 
+std::vector<OutputEval> ModelEval::rhs_schedule() const {
+  std::vector<OutputEval> out;
+  for (const EvalStep& e : rhs_eval_) out.push_back({e.flat, e.port});
+  return out;
+}
+
 void ModelEval::outputs_not_finite(bool strict, const std::vector<EvalStep>& steps) {
   for (const EvalStep& e : steps)  // the first in evaluation order is the origin
     if (!all_finite(e.y, e.width)) {

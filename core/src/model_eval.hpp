@@ -23,6 +23,8 @@ class ModelEval {
   const FlatBlock& block(int b) const { return model_.blocks()[b]; }
   // The block of each output in evaluation order (a block with several outputs repeats).
   std::vector<int> evaluation_order() const;
+  // The outputs eval_rhs_outputs() evaluates, in its order.
+  std::vector<OutputEval> rhs_schedule() const;
 
   void set_frame(double t, const double* state) {
     frame.t = t;

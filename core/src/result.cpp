@@ -105,6 +105,7 @@ void Result::write_json(std::ostream& os) const {
              {"sample_hits", stats.sample_hits},
              {"reinits", stats.reinits}};
   st["linear_solver"] = linear_solver;
+  st["jacobian"] = jacobian;
   Json out = {{"t", t}, {"signals", sig}, {"events", ev}, {"stats", st}, {"ok", ok}};
   if (!ok) out["error"] = error;
   os << out.dump() << "\n";

@@ -16,13 +16,21 @@ const ParamTable<SimOptions>& sim_option_table() {
                   "bdf: BDF with Newton and dense LU (stiff); adams: Adams-Moulton (non-stiff)",
                   {{"bdf", Method::Bdf}, {"adams", Method::Adams}})
           .choice("linear_solver", &S::linear_solver,
-                  "Newton's linear solver: dense LU; band LU over the Jacobian's band, which "
-                  "the structure of the model gives (O(N) per Jacobian for chains and "
-                  "side-by-side loops); auto: band for models of 64 states or more whose band "
-                  "is at most a quarter of them, dense otherwise",
+                  "Newton's linear solver: dense LU; band LU over the Jacobian's band; sparse: "
+                  "KLU over the Jacobian's pattern (which the blocks declare); auto: dense below "
+                  "64 states or above a quarter filled, otherwise band when the band holds at "
+                  "most 4 times the pattern's entries, sparse when not",
                   {{"auto", LinearSolver::Auto},
                    {"dense", LinearSolver::Dense},
-                   {"band", LinearSolver::Band}})
+                   {"band", LinearSolver::Band},
+                   {"sparse", LinearSolver::Sparse}})
+          .choice("jacobian", &S::jacobian,
+                  "Newton's Jacobian: assembled from the blocks' partial derivatives along the "
+                  "schedule (difference quotients, a few per Jacobian, for blocks that give "
+                  "none); difference_quotient: CVODE's own, one right-hand side per state "
+                  "(dense and band only)",
+                  {{"assembled", JacobianMethod::Assembled},
+                   {"difference_quotient", JacobianMethod::DifferenceQuotient}})
           .number("rtol", &S::rtol, "", "relative tolerance", check::open_interval(0, 1))
           .number("atol", &S::atol, "",
                   "absolute tolerance; 0 is a pure relative tolerance, which CVODE refuses once "
@@ -96,6 +104,11 @@ void check_sim_options(const SimOptions& o) {
   if (!(o.t_end > o.t_start))
     fail("t_end",
          "must be > t_start = " + format_number(o.t_start) + ", got " + format_number(o.t_end), "");
+  if (o.linear_solver == LinearSolver::Sparse && o.jacobian == JacobianMethod::DifferenceQuotient)
+    fail("linear_solver",
+         "sparse needs the assembled Jacobian (CVODE's difference quotients fill only dense and "
+         "band matrices)",
+         "set jacobian to \"assembled\" or linear_solver to \"band\"");
   const double n = output_sample_count(o), cap = static_cast<double>(o.max_samples);
   if (n <= cap) return;
   if (o.output_times.empty())

@@ -8,9 +8,10 @@
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/jacobian.hpp"
 #include "cvode_integrator.hpp"
 #include "event_instant.hpp"
-#include "jacobian_structure.hpp"
+#include "jacobian.hpp"
 #include "model_eval.hpp"
 #include "output_log.hpp"
 #include "run_guards.hpp"
@@ -34,6 +35,8 @@ class Run final : public OdeSystem {
         instant_(ev_, opt_, result_) {}
 
   Result run();
+  // After run(): df/dx where the run ended, assembled and by central differences.
+  JacobianAt jacobian_here();
 
   // --- OdeSystem ---
   int rhs(double t, const double* x, double* dx) override {
@@ -46,6 +49,11 @@ class Run final : public OdeSystem {
       return 0;
     }
     return ev_.eval_derivatives(dx);
+  }
+
+  int jacobian(double t, const double* x, const double* fx, double* values) override {
+    if (stop_.in_rhs(t)) return -1;
+    return jac_->evaluate(t, x, fx, values);
   }
 
   int roots(double t, const double* x, double* g) override {
@@ -72,23 +80,56 @@ class Run final : public OdeSystem {
   EventGuards guards_;
   OutputLog log_;
   EventInstant instant_;
+  std::unique_ptr<JacobianAssembler> jac_;  // before integ_, which points at its pattern
   std::unique_ptr<CvodeIntegrator> integ_;
   long steps_ = 0;  // internal steps at the previous return
 };
 
-// Band when asked, or (auto) when the model is not small and its band is narrow: then a
-// Jacobian costs upper + lower + 1 right-hand sides and an LU O(N band^2), not N and O(N^3).
+// The Newton matrix: the structure comes from the assembler whatever the Jacobian method (it
+// also gives the band). Auto: dense when small or well filled (dense LU is then fastest); band
+// when the band is nearly all structural (4x the pattern at most: chains, loops side by side);
+// sparse (KLU) otherwise. CVODE's own difference quotients cannot fill a sparse matrix: with
+// them auto falls back to band or dense.
 void Run::choose_linear_solver(const Model& m, IntegratorSettings& is) {
-  const int n = std::max(1, m.num_states());
+  const int n = m.num_states();
   result_.linear_solver = "dense";
-  if (opt_.method != Method::Bdf || opt_.linear_solver == LinearSolver::Dense) return;
-  const JacobianBand band = jacobian_band(m);
-  const bool narrow = n >= 64 && 4 * (band.upper + band.lower + 1) <= n;
-  if (opt_.linear_solver == LinearSolver::Auto && !narrow) return;
-  is.band_upper = std::min(band.upper, n - 1);
-  is.band_lower = std::min(band.lower, n - 1);
-  result_.linear_solver = "band (upper " + std::to_string(is.band_upper) + ", lower " +
-                          std::to_string(is.band_lower) + ")";
+  result_.jacobian = "difference quotients (CVODE, one right-hand side per state)";
+  if (n == 0) return;  // the dummy state
+  jac_ = std::make_unique<JacobianAssembler>(ev_, opt_.rtol, opt_.atol);
+  const CscPattern& p = jac_->pattern();
+  const bool assembled = opt_.jacobian == JacobianMethod::Assembled;
+  const JacobianBand band = band_of(p);
+  const double nnz = p.nnz(), band_size = double(n) * (band.upper + band.lower + 1);
+  LinearSolver kind = opt_.linear_solver;
+  if (kind == LinearSolver::Auto) {
+    if (n < 64 || nnz > 0.25 * double(n) * n)
+      kind = LinearSolver::Dense;
+    else if (band_size <= 4 * nnz || (!assembled && 4 * (band.upper + band.lower + 1) <= n))
+      kind = LinearSolver::Band;
+    else
+      kind = assembled ? LinearSolver::Sparse : LinearSolver::Dense;
+  }
+  if (kind == LinearSolver::Band) {
+    is.matrix = MatrixKind::Band;
+    is.band_upper = std::min(band.upper, n - 1);
+    is.band_lower = std::min(band.lower, n - 1);
+    result_.linear_solver = "band (upper " + std::to_string(is.band_upper) + ", lower " +
+                            std::to_string(is.band_lower) + ")";
+  } else if (kind == LinearSolver::Sparse) {
+    is.matrix = MatrixKind::Sparse;
+    result_.linear_solver = "sparse (KLU, " + std::to_string(p.nnz()) + " entries)";
+  }
+  if (!assembled) {
+    jac_.reset();
+    return;
+  }
+  is.jacobian = &p;
+  const int numeric = jac_->numeric_blocks();
+  result_.jacobian = "assembled (" + std::to_string(jac_->colours()) + " colours, " +
+                     std::to_string(p.nnz()) + " entries" +
+                     (numeric ? ", " + std::to_string(numeric) + " blocks by difference quotients"
+                              : std::string()) +
+                     ")";
 }
 
 void Run::start_integrator(double t0) {
@@ -229,7 +270,57 @@ Result Run::run() {
   return std::move(result_);
 }
 
+JacobianAt Run::jacobian_here() {
+  const Model& m = ev_.model();
+  JacobianAt out;
+  out.n = m.num_states();
+  out.t = ev_.frame.t;
+  out.x.assign(ev_.x.begin(), ev_.x.begin() + out.n);
+  if (out.n == 0) return out;
+  if (!jac_) jac_ = std::make_unique<JacobianAssembler>(ev_, opt_.rtol, opt_.atol);
+  const auto n = static_cast<std::size_t>(out.n);
+  const CscPattern& p = jac_->pattern();
+  std::vector<double> values(p.row.size());
+  std::vector<double> xs(out.x), f0(n), fp(n), fm(n);
+  ev_.set_frame(out.t, xs.data());
+  ev_.eval_rhs_outputs();
+  ev_.eval_derivatives(f0.data());
+  jac_->evaluate(out.t, xs.data(), f0.data(), values.data());
+  out.assembled.assign(n * n, 0.0);
+  out.structural.assign(n * n, 0);
+  for (std::size_t j = 0; j < n; ++j)
+    for (int k = p.col_start[j]; k < p.col_start[j + 1]; ++k) {
+      out.assembled[p.row[k] * n + j] = values[k];
+      out.structural[p.row[k] * n + j] = 1;
+    }
+  out.central.assign(n * n, 0.0);
+  const double typical = opt_.atol > 0 ? opt_.atol / opt_.rtol : 1.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double h = std::cbrt(2.2e-16) * std::max({std::fabs(out.x[j]), typical, 1e-300});
+    auto rhs_at = [&](double xj, std::vector<double>& f) {
+      xs[j] = xj;
+      ev_.set_frame(out.t, xs.data());
+      ev_.eval_rhs_outputs();
+      ev_.eval_derivatives(f.data());
+    };
+    rhs_at(out.x[j] + h, fp);
+    rhs_at(out.x[j] - h, fm);
+    xs[j] = out.x[j];
+    for (std::size_t i = 0; i < n; ++i) out.central[i * n + j] = (fp[i] - fm[i]) / (2 * h);
+  }
+  out.colours = jac_->colours();
+  out.numeric_blocks = jac_->numeric_blocks();
+  return out;
+}
+
 }  // namespace
+
+JacobianAt jacobian_at(const Model& model, const SimOptions& options) {
+  check_sim_options(options);
+  Run run(model, options);
+  run.run();
+  return run.jacobian_here();
+}
 
 Result simulate(const Model& model, const SimOptions& options) {
   check_sim_options(options);

@@ -67,6 +67,7 @@ void bind_result(py::module_& m) {
           [](const Result& r) {
             py::dict d = stats_dict(r.stats);
             d["linear_solver"] = r.linear_solver;
+            d["jacobian"] = r.jacobian;
             return d;
           },
           "solver statistics (and the linear solver used)")

@@ -32,15 +32,6 @@ void expect_identical(const Result& a, const Result& b) {
   }
 }
 
-std::vector<std::string> shipped_diagrams() {
-  std::vector<std::string> out;
-  for (const auto& e : fs::recursive_directory_iterator(kSource + "/diagrams"))
-    if (e.path().extension() == ".json" && e.path().parent_path().filename() != "subsystems")
-      out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 }  // namespace
 
 TEST(DiagramFile, DcMotorJsonMatchesTheCppBuiltDiagramExactly) {

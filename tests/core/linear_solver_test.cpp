@@ -11,6 +11,7 @@
 #include <string>
 
 #include "blocksim/diagram.hpp"
+#include "blocksim/errors.hpp"
 #include "blocksim/simulator.hpp"
 #include "dc_motor_model.hpp"
 #include "test_support.hpp"
@@ -91,16 +92,32 @@ TEST(LinearSolver, BandAndDenseAgreeToSolverTolerance) {
     EXPECT_NEAR(mb.column("angle.y")[i], md.column("angle.y")[i], 1e-6);
 }
 
-TEST(LinearSolver, AutoKeepsDenseWhenTheBandIsWide) {
+TEST(LinearSolver, AutoChoosesSparseWhenTheBandIsWideButThePatternIsNot) {
   SimOptions o = options(1.0);
   o.log = {"lag100.y"};
   const Result r = simulate(lag_chain(100, 0.05, true), o);  // feedback: lag100 -> lag1
-  EXPECT_EQ(r.linear_solver, "dense");
+  EXPECT_EQ(r.linear_solver, "sparse (KLU, 200 entries)");   // 2 per row, the corner included
   o.linear_solver = LinearSolver::Band;  // forced: the band is the whole matrix, still right
   const Result b = simulate(lag_chain(100, 0.05, true), o);
   EXPECT_EQ(b.linear_solver, "band (upper 99, lower 1)");
-  for (std::size_t i = 0; i < r.t.size(); ++i)
+  o.linear_solver = LinearSolver::Dense;
+  const Result d = simulate(lag_chain(100, 0.05, true), o);
+  ASSERT_EQ(r.t.size(), b.t.size());
+  ASSERT_EQ(r.t.size(), d.t.size());
+  for (std::size_t i = 0; i < r.t.size(); ++i) {
     EXPECT_NEAR(r.column("lag100.y")[i], b.column("lag100.y")[i], 1e-7);
+    EXPECT_NEAR(r.column("lag100.y")[i], d.column("lag100.y")[i], 1e-7);
+  }
+  // CVODE's difference quotients cannot fill a sparse matrix: refused, with the way out.
+  o.linear_solver = LinearSolver::Sparse;
+  o.jacobian = JacobianMethod::DifferenceQuotient;
+  try {
+    simulate(lag_chain(100, 0.05, true), o);
+    ADD_FAILURE() << "no error";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(e.param(), "linear_solver");
+    EXPECT_NE(std::string(e.what()).find("assembled"), std::string::npos) << e.what();
+  }
 }
 
 namespace {

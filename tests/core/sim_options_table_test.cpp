@@ -15,6 +15,7 @@ SimOptions all_changed() {
   o.t_end = 3;
   o.method = Method::Adams;
   o.linear_solver = LinearSolver::Band;
+  o.jacobian = JacobianMethod::DifferenceQuotient;
   o.rtol = 1e-9;
   o.atol = 1e-12;
   o.max_step = 0.1;

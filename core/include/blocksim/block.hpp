@@ -60,6 +60,24 @@ struct SampleTime {
   double offset = 0;
 };
 
+// One entry of a block's Jacobian, d(of)/d(wrt), in the block's own numbering: `of` is
+// derivative `of_index` (of_port = -1) or element `of_index` of output `of_port`; `wrt` is state
+// `wrt_index` (wrt_port = -1) or element `wrt_index` of input `wrt_port`.
+struct Partial {
+  int of_port, of_index, wrt_port, wrt_index;
+};
+// Builders that read as d(of)/d(wrt): declare_partial(Of::output(0), Wrt::input(1, k)).
+struct Of {
+  int port, index;
+  static Of derivative(int i) { return {-1, i}; }
+  static Of output(int p, int k = 0) { return {p, k}; }
+};
+struct Wrt {
+  int port, index;
+  static Wrt state(int j) { return {-1, j}; }
+  static Wrt input(int q, int k = 0) { return {q, k}; }
+};
+
 class Block {
  public:
   virtual ~Block() = default;
@@ -83,6 +101,21 @@ class Block {
   // solver goes on after them without a restart (Model::quiet_events).
   bool observer() const { return observer_; }
   double max_step() const { return max_step_; }
+
+  // --- Jacobian structure and partial derivatives (optional) ---
+  // Which of the block's states and input elements each derivative and each output element
+  // depends on: the declared entries when declares_pattern(), otherwise everything (every
+  // derivative on every state and input element, every output element on every state and every
+  // element of its feedthrough inputs). The engine composes these into the model's sparsity.
+  std::vector<Partial> jacobian_pattern() const;
+  bool declares_pattern() const { return declares_pattern_; }
+  // True when calc_partials() gives the values of the declared entries; otherwise the engine
+  // differentiates the block numerically, along the few directions the model's colouring needs.
+  bool provides_partials() const { return provides_partials_; }
+  // values[i] = the value of the i-th declared entry at ctx (entries for the same pair add up).
+  // Called with the inputs evaluated, like calc_output; a mode (e.g. a Saturation's) selects
+  // the branch, as it does for the outputs.
+  virtual void calc_partials(const Context& ctx, double* values) const;
 
   // --- Behaviour, called by the engine ---
   // y = output `port`, of width outputs()[port].width.
@@ -124,6 +157,19 @@ class Block {
   void request_step_hook() { step_hook_ = true; }
   void limit_step(double h) { max_step_ = h; }
   void declare_observer() { observer_ = true; }
+  // Declares that `of` depends on `wrt` (after the ports and states they name); returns the
+  // entry's index in calc_partials' values. Once a block declares one entry, its pattern is
+  // exactly the declared entries. An output may depend only on its feedthrough inputs.
+  int declare_partial(Of of, Wrt wrt);
+  // d(of + k)/d(wrt + k) for k < count (elementwise maps: Gain, Sum, Integrator); returns the
+  // index of the first entry.
+  int declare_diagonal(Of of, Wrt wrt, int count);
+  // calc_partials() gives the declared entries' values (a block that declares none and calls
+  // this states that nothing it computes depends on its states or inputs).
+  void provide_partials() {
+    declares_pattern_ = true;
+    provides_partials_ = true;
+  }
 
  private:
   std::vector<InputPort> inputs_;
@@ -134,6 +180,8 @@ class Block {
   bool step_hook_ = false;
   bool observer_ = false;
   double max_step_ = kInfinity;
+  std::vector<Partial> partials_;
+  bool declares_pattern_ = false, provides_partials_ = false;
 };
 
 }  // namespace blocksim

@@ -58,7 +58,8 @@ class Result {
   SolverStats stats;
   bool ok = true;
   std::string error;  // the message when !ok; the data is what was logged before the failure
-  std::string linear_solver;  // what Newton's iteration used: "dense" or "band (upper U, lower L)"
+  std::string linear_solver;  // Newton's: "dense", "band (upper U, lower L)", "sparse (KLU, ...)"
+  std::string jacobian;       // how its Jacobian was formed: "assembled (...)" or CVODE's
 
   bool has(const std::string& name) const;
   const Series& get(const std::string& name) const;  // throws DiagramError with a hint

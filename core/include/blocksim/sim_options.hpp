@@ -12,15 +12,20 @@
 namespace blocksim {
 
 enum class Method { Bdf, Adams };
-// The linear solver of BDF's Newton iteration. Auto: band when the model's Jacobian structure
-// is a narrow band (Model::jacobian_band) and the model is not small, dense otherwise.
-enum class LinearSolver { Auto, Dense, Band };
+// The linear solver of the Newton iteration. Auto chooses by size and fill (the rule is in the
+// settings table and docs/design.md); the run's statistics name the choice.
+enum class LinearSolver { Auto, Dense, Band, Sparse };
+// The Newton matrix's Jacobian: assembled from the blocks' partial derivatives along the
+// schedule (difference quotients per colour for blocks that give none), or CVODE's own
+// difference quotients over every column (dense and band only).
+enum class JacobianMethod { Assembled, DifferenceQuotient };
 
 struct SimOptions {
   double t_start = 0.0;
   double t_end = 10.0;
   Method method = Method::Bdf;  // BDF + Newton + dense LU (stiff), or Adams-Moulton
   LinearSolver linear_solver = LinearSolver::Auto;
+  JacobianMethod jacobian = JacobianMethod::Assembled;
   double rtol = 1e-6;
   double atol = 1e-8;
   double max_step = 0.0;      // 0: unlimited (blocks may still limit it)

@@ -1,0 +1,269 @@
+#include "jacobian.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+namespace blocksim::sim {
+
+JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol)
+    : ev_(ev), rtol_(rtol), atol_(atol) {
+  const Model& m = ev.model();
+  n_ = m.num_states();
+  signal_size_ = static_cast<int>(ev.signals.size());
+  const auto nb = m.blocks().size();
+
+  // The blocks the derivatives read: those with states and those whose outputs they read.
+  std::vector<char> relevant(nb, 0);
+  for (int b : m.state_blocks()) relevant[b] = 1;
+  for (const OutputEval& e : ev.rhs_schedule()) relevant[e.block] = 1;
+  std::vector<std::vector<Partial>> patterns(nb);
+  partial_offset_.assign(nb, -1);
+  partial_count_.assign(nb, 0);
+  block_inputs_start_.assign(nb + 1, 0);
+  int values = 0;
+  for (std::size_t b = 0; b < nb; ++b) {
+    const FlatBlock& fb = m.blocks()[b];
+    if (relevant[b]) {
+      patterns[b] = fb.block->jacobian_pattern();
+      if (fb.block->provides_partials() && !patterns[b].empty()) {
+        partial_offset_[b] = values;
+        partial_count_[b] = static_cast<int>(patterns[b].size());
+        values += partial_count_[b];
+        providers_.push_back(static_cast<int>(b));
+      } else if (!patterns[b].empty()) {
+        ++numeric_blocks_;
+        for (std::size_t q = 0; q < fb.block->inputs().size(); ++q)
+          if (fb.slots.input_connected[q])
+            for (int k = 0; k < fb.slots.input_widths[q]; ++k)
+              block_inputs_.push_back(fb.slots.input_offsets[q] + k);
+      }
+    }
+    block_inputs_start_[b + 1] = static_cast<int>(block_inputs_.size());
+  }
+  partials_.assign(static_cast<std::size_t>(std::max(values, 1)), 0.0);
+  build_segments(patterns);
+  build_pattern(patterns);
+
+  std::vector<int> colour = colour_columns(pattern_, num_colours_);
+  colour_start_.assign(static_cast<std::size_t>(num_colours_) + 1, 0);
+  for (int c : colour) ++colour_start_[c + 1];
+  for (int c = 0; c < num_colours_; ++c) colour_start_[c + 1] += colour_start_[c];
+  colour_columns_.resize(colour.size());
+  std::vector<int> next(colour_start_.begin(), colour_start_.end() - 1);
+  for (int j = 0; j < n_; ++j) colour_columns_[next[colour[j]]++] = j;
+
+  x_.assign(static_cast<std::size_t>(n_), 0.0);
+  fx_.assign(static_cast<std::size_t>(n_), 0.0);
+  tangent_.assign(static_cast<std::size_t>(signal_size_ + n_), 0.0);
+  dtangent_.assign(static_cast<std::size_t>(n_), 0.0);
+  int widest = 1, most_inputs = 1;
+  for (const Segment& s : segments_) widest = std::max(widest, s.size);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const int k = block_inputs_start_[b + 1] - block_inputs_start_[b];
+    most_inputs = std::max(most_inputs, k + m.blocks()[b].block->num_states());
+  }
+  scratch_.assign(static_cast<std::size_t>(widest), 0.0);
+  saved_.assign(static_cast<std::size_t>(most_inputs), 0.0);
+}
+
+int JacobianAssembler::source_index(const FlatBlock& fb, int wrt_port, int wrt_index) const {
+  if (wrt_port < 0) return signal_size_ + fb.slots.x_offset + wrt_index;
+  if (!fb.slots.input_connected[wrt_port]) return -1;  // reads zeros
+  return fb.slots.input_offsets[wrt_port] + wrt_index;
+}
+
+// Segments in evaluation order (the outputs the derivatives read, then every block's
+// derivatives), each providing block's entries as terms.
+void JacobianAssembler::build_segments(const std::vector<std::vector<Partial>>& patterns) {
+  const Model& m = ev_.model();
+  auto add = [&](int b, int port, int dst, int size) {
+    const FlatBlock& fb = m.blocks()[b];
+    Segment s{b,   port, partial_offset_[b] < 0 && !patterns[b].empty(),
+              dst, size, static_cast<int>(terms_.size()),
+              0};
+    if (!s.numeric)
+      for (std::size_t e = 0; e < patterns[b].size(); ++e) {
+        const Partial& p = patterns[b][e];
+        if (p.of_port != port) continue;
+        const int src = source_index(fb, p.wrt_port, p.wrt_index);
+        if (src >= 0)
+          terms_.push_back({dst + p.of_index, src, partial_offset_[b] + static_cast<int>(e)});
+      }
+    s.term_end = static_cast<int>(terms_.size());
+    segments_.push_back(s);
+  };
+  for (const OutputEval& e : ev_.rhs_schedule()) {
+    const FlatBlock& fb = m.blocks()[e.block];
+    add(e.block, e.port, fb.slots.output_offsets[e.port], fb.block->outputs()[e.port].width);
+  }
+  for (int b : m.state_blocks())
+    add(b, -1, m.blocks()[b].slots.x_offset, m.blocks()[b].block->num_states());
+}
+
+// The states each output element depends on, along the evaluation order (a stamp per row
+// removes duplicates), then the same for each derivative: the rows of df/dx.
+void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& patterns) {
+  const Model& m = ev_.model();
+  std::vector<int> dep_begin(static_cast<std::size_t>(signal_size_), 0), dep_end(dep_begin);
+  std::vector<int> deps;  // the sets of every output element, back to back
+  std::vector<int> stamp(static_cast<std::size_t>(n_), -1);
+  std::vector<int> row_begin(static_cast<std::size_t>(n_), 0), row_end(row_begin);
+  int row_id = 0;
+  std::vector<int> order;
+  for (const Segment& s : segments_) {
+    const FlatBlock& fb = m.blocks()[s.block];
+    const auto& pat = patterns[s.block];
+    order.clear();  // this segment's entries by row
+    for (std::size_t e = 0; e < pat.size(); ++e)
+      if (pat[e].of_port == s.port) order.push_back(static_cast<int>(e));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return pat[a].of_index < pat[b].of_index; });
+    std::size_t e = 0;
+    for (int k = 0; k < s.size; ++k, ++row_id) {
+      const int begin = static_cast<int>(deps.size());
+      auto add = [&](int col) {
+        if (stamp[col] != row_id) {
+          stamp[col] = row_id;
+          deps.push_back(col);
+        }
+      };
+      for (; e < order.size() && pat[order[e]].of_index == k; ++e) {
+        const Partial& p = pat[order[e]];
+        const int src = source_index(fb, p.wrt_port, p.wrt_index);
+        if (src < 0) continue;
+        if (src >= signal_size_) {
+          add(src - signal_size_);
+        } else {
+          for (int c = dep_begin[src]; c < dep_end[src]; ++c) add(deps[c]);
+        }
+      }
+      const int end = static_cast<int>(deps.size());
+      if (s.port >= 0) {
+        dep_begin[s.dst + k] = begin;
+        dep_end[s.dst + k] = end;
+      } else {
+        row_begin[s.dst + k] = begin;
+        row_end[s.dst + k] = end;
+      }
+    }
+  }
+  std::vector<int> row_start(static_cast<std::size_t>(n_) + 1, 0), cols;
+  for (int i = 0; i < n_; ++i) {
+    cols.insert(cols.end(), deps.begin() + row_begin[i], deps.begin() + row_end[i]);
+    row_start[i + 1] = static_cast<int>(cols.size());
+  }
+  pattern_ = pattern_from_rows(n_, row_start, cols);
+}
+
+int JacobianAssembler::evaluate(double t, const double* x, const double* fx, double* values) {
+  std::copy(x, x + n_, x_.begin());
+  ev_.set_frame(t, x_.data());
+  if (!ev_.eval_rhs_outputs()) return 1;
+  if (!fx && numeric_blocks_ > 0) {
+    if (ev_.eval_derivatives(fx_.data()) != 0) return 1;
+    fx = fx_.data();
+  }
+  base_f_ = fx;
+  const Model& m = ev_.model();
+  for (int b : providers_) {
+    double* v = partials_.data() + partial_offset_[b];
+    ev_.guarded(b, [&] { m.blocks()[b].block->calc_partials(ev_.context(b), v); });
+    if (!all_finite(v, partial_count_[b])) {
+      ev_.nonfinite.note(m.blocks()[b], "a partial derivative", t);
+      return 1;
+    }
+  }
+  // Each seed column is scaled to the increment CVODE's own difference quotient would use for
+  // that state, sqrt(eps) times its size (|x|, or atol/rtol, where the tolerances balance): then
+  // a block differentiated numerically sees the perturbation CVODE's would, and for the others
+  // the scale cancels.
+  const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+  const double typical = atol_ > 0 ? atol_ / rtol_ : 0.0;
+  for (int c = 0; c < num_colours_; ++c) {
+    const int* first = colour_columns_.data() + colour_start_[c];
+    const int* last = colour_columns_.data() + colour_start_[c + 1];
+    for (const int* j = first; j != last; ++j) {
+      const double size = std::max(std::fabs(x_[*j]), typical);
+      tangent_[signal_size_ + *j] = srur * (size > 0 ? size : 1.0);
+    }
+    if (!run_segments()) return 1;
+    for (const int* j = first; j != last; ++j) {
+      const double inc = tangent_[signal_size_ + *j];
+      tangent_[signal_size_ + *j] = 0.0;
+      for (int k = pattern_.col_start[*j]; k < pattern_.col_start[*j + 1]; ++k)
+        values[k] = dtangent_[pattern_.row[k]] / inc;
+    }
+  }
+  return 0;
+}
+
+bool JacobianAssembler::run_segments() {
+  for (const Segment& s : segments_) {
+    double* out = s.port < 0 ? dtangent_.data() : tangent_.data();
+    if (s.numeric) {
+      if (!numeric_segment(s, out)) return false;
+      continue;
+    }
+    std::fill(out + s.dst, out + s.dst + s.size, 0.0);
+    for (int k = s.term_begin; k < s.term_end; ++k) {
+      const Term& term = terms_[k];
+      out[term.dst] += partials_[term.value] * tangent_[term.src];
+    }
+  }
+  return true;
+}
+
+// The block's change along its inputs' and states' tangents (already of difference-quotient
+// size, see evaluate()), by one evaluation of its own method at the perturbed values, written
+// in place and restored.
+bool JacobianAssembler::numeric_segment(const Segment& s, double* out) {
+  const FlatBlock& fb = ev_.model().blocks()[s.block];
+  const int* in_first = block_inputs_.data() + block_inputs_start_[s.block];
+  const int n_in = block_inputs_start_[s.block + 1] - block_inputs_start_[s.block];
+  const int x0 = fb.slots.x_offset, nx = fb.block->num_states();
+  double* sig = ev_.signals.data();
+  const double* dx = tangent_.data() + signal_size_;
+  bool moves = false;
+  for (int i = 0; i < n_in && !moves; ++i) moves = tangent_[in_first[i]] != 0.0;
+  for (int j = x0; j < x0 + nx && !moves; ++j) moves = dx[j] != 0.0;
+  if (!moves) {
+    std::fill(out + s.dst, out + s.dst + s.size, 0.0);
+    return true;
+  }
+  for (int i = 0; i < n_in; ++i) saved_[i] = sig[in_first[i]];  // all first: inputs may alias
+  for (int i = 0; i < n_in; ++i) sig[in_first[i]] = saved_[i] + tangent_[in_first[i]];
+  for (int j = 0; j < nx; ++j) {
+    saved_[n_in + j] = x_[x0 + j];
+    x_[x0 + j] += dx[x0 + j];
+  }
+  auto restore = [&] {
+    for (int i = 0; i < n_in; ++i) sig[in_first[i]] = saved_[i];
+    for (int j = 0; j < nx; ++j) x_[x0 + j] = saved_[n_in + j];
+  };
+  const Block& block = *fb.block;
+  const Context& ctx = ev_.context(s.block);
+  try {
+    if (s.port < 0)
+      block.calc_derivatives(ctx, scratch_.data());
+    else
+      block.calc_output(ctx, s.port, scratch_.data());
+  } catch (...) {
+    restore();
+    ev_.rethrow_naming(s.block);
+  }
+  restore();
+  const double* base = s.port < 0 ? base_f_ + s.dst : sig + s.dst;
+  for (int k = 0; k < s.size; ++k) out[s.dst + k] = scratch_[k] - base[k];
+  if (!all_finite(out + s.dst, s.size)) {
+    ev_.nonfinite.note(
+        fb, "a difference quotient of its " + std::string(s.port < 0 ? "derivatives" : "outputs"),
+        ev_.frame.t);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace blocksim::sim

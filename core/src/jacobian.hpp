@@ -1,0 +1,86 @@
+// The Jacobian df/dx of a compiled model, assembled from its blocks (internal to the simulator).
+//
+// Structure: each block's local pattern (Block::jacobian_pattern) is composed along the
+// evaluation order into the set of states every output element depends on, and from those into
+// the pattern of df/dx; linear in the connections (times the rows' lengths, which are the
+// Jacobian's own).
+//
+// Values: forward-mode chain rule with compressed seeds. The columns are coloured (Curtis-
+// Powell-Reid); for each colour, the sum of its unit vectors is pushed through the schedule as
+// a tangent: a block that provides partials maps its input and state tangents through them, a
+// block that does not is differentiated along exactly that direction by one difference quotient
+// of its own methods. J times the seed then holds every column of the colour in its own rows.
+// Cost per Jacobian: one evaluation of the outputs, each providing block's partials once, and
+// per colour one pass over the entries plus one call of each non-providing block: for a chain
+// or loops side by side a handful of right-hand sides, not N.
+#pragma once
+
+#include <vector>
+
+#include "jacobian_structure.hpp"
+#include "model_eval.hpp"
+
+namespace blocksim::sim {
+
+class JacobianAssembler {
+ public:
+  // rtol, atol: the run's tolerances, which scale the difference quotients like CVODE's.
+  JacobianAssembler(ModelEval& ev, double rtol, double atol);
+  JacobianAssembler(const JacobianAssembler&) = delete;
+  JacobianAssembler& operator=(const JacobianAssembler&) = delete;
+
+  const CscPattern& pattern() const { return pattern_; }
+  int colours() const { return num_colours_; }
+  // Blocks differentiated by difference quotients (they provide no partials).
+  int numeric_blocks() const { return numeric_blocks_; }
+
+  // df/dx at (t, x) into values, in pattern() order. fx = f(t, x) when the caller has it (CVODE
+  // does), else nullptr. Returns 0, or 1 when a value is not finite (noted in the evaluator).
+  // Leaves the evaluator's frame pointing at its own copy of x.
+  int evaluate(double t, const double* x, const double* fx, double* values);
+
+ private:
+  // One term of the tangent pass: out[dst] += partials_[value] * tangent_[src]; out is the
+  // signal tangents for an output segment, the derivative tangents for a derivative segment.
+  struct Term {
+    int dst, src, value;
+  };
+  // One output port or one block's derivatives, in evaluation order.
+  struct Segment {
+    int block;
+    int port;       // -1: derivatives
+    bool numeric;   // differentiated by a difference quotient (no partials)
+    int dst, size;  // rows: signal offset (outputs) or state offset (derivatives), count
+    int term_begin, term_end;
+  };
+  void build_segments(const std::vector<std::vector<Partial>>& patterns);
+  void build_pattern(const std::vector<std::vector<Partial>>& patterns);
+  bool run_segments();  // false: a value is not finite (noted)
+  bool numeric_segment(const Segment& s, double* out);
+  int source_index(const FlatBlock& fb, int wrt_port, int wrt_index) const;  // -1: none
+
+  ModelEval& ev_;
+  double rtol_, atol_;
+  int n_ = 0, signal_size_ = 0;
+  CscPattern pattern_;
+  std::vector<int> colour_;                         // per column
+  std::vector<int> colour_start_, colour_columns_;  // the columns of each colour
+  int num_colours_ = 0, numeric_blocks_ = 0;
+
+  std::vector<Segment> segments_;
+  std::vector<Term> terms_;
+  std::vector<int> partial_offset_;  // per block: first value in partials_, -1 if none
+  std::vector<int> partial_count_;   // per block: its number of values
+  std::vector<int> providers_;       // blocks whose calc_partials the evaluation calls
+  std::vector<int> block_inputs_;    // per block, connected input element signal offsets
+  std::vector<int> block_inputs_start_;
+
+  // Buffers of one evaluation, allocated once.
+  std::vector<double> x_, fx_, partials_;
+  std::vector<double> tangent_;   // signals, then states (the seed)
+  std::vector<double> dtangent_;  // derivative tangents: J times the seed
+  std::vector<double> scratch_, saved_;
+  const double* base_f_ = nullptr;  // f(t, x) of the current evaluation
+};
+
+}  // namespace blocksim::sim

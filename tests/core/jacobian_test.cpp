@@ -1,0 +1,206 @@
+// The assembled Jacobian (blocksim/jacobian.hpp) against central differences of the whole
+// right-hand side: on every shipped diagram and on random diagrams, at points inside a run. Also
+// the structure: the composed pattern holds every nonzero, the colouring is valid and small.
+#include "blocksim/jacobian.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "blocksim/diagram.hpp"
+#include "blocksim/diagram_file.hpp"
+#include "blocksim/simulator.hpp"
+#include "test_support.hpp"
+
+using namespace blocksim;
+
+namespace {
+
+// |assembled - central| <= tol * (1 + the row's largest entry), and the central differences are
+// (to the same tolerance) zero outside the pattern.
+void expect_matches(const JacobianAt& J, double tol, const std::string& where) {
+  const int n = J.n;
+  int reported = 0;
+  for (int i = 0; i < n; ++i) {
+    double scale = 1.0;
+    for (int j = 0; j < n; ++j) scale = std::max(scale, std::fabs(J.central[i * n + j]));
+    for (int j = 0; j < n && reported < 5; ++j) {
+      const double a = J.assembled[i * n + j], c = J.central[i * n + j];
+      const bool ok = std::fabs(a - c) <= tol * scale;
+      const bool inside = J.structural[i * n + j] || std::fabs(c) <= tol * scale;
+      if (!ok || !inside) ++reported;
+      EXPECT_TRUE(ok) << where << ": d(dx" << i << ")/dx" << j << " assembled " << a << ", central "
+                      << c << " (row scale " << scale << ")";
+      EXPECT_TRUE(inside) << where << ": d(dx" << i << ")/dx" << j << " = " << c
+                          << " is outside the composed pattern";
+    }
+  }
+}
+
+SimOptions until(const SimOptions& base, double t) {
+  SimOptions o = base;
+  o.t_end = t;
+  o.output_step = 0;
+  o.output_times = {o.t_start, t};
+  return o;
+}
+
+}  // namespace
+
+TEST(Jacobian, AssembledMatchesCentralDifferencesOnEveryShippedDiagram) {
+  const auto files = shipped_diagrams();
+  ASSERT_GE(files.size(), 10u);
+  for (const auto& path : files) {
+    const DiagramFile f = load_diagram_file(path);
+    const Model m(f.diagram);
+    if (m.num_states() == 0) continue;
+    const double t0 = f.options.t_start, t1 = f.options.t_end;
+    // Not at the start: E4's pressure map starts on its clamp's kink, where no derivative exists.
+    for (double frac : {0.13, 0.37, 1.0}) {
+      const double t = t0 + frac * (t1 - t0);
+      const JacobianAt J = jacobian_at(m, until(f.options, t));
+      std::ostringstream where;
+      where << path << " at t = " << t;
+      expect_matches(J, 1e-5, where.str());
+    }
+  }
+}
+
+namespace {
+
+// A random diagram of scalar blocks: sources, then blocks fed by earlier outputs; the inputs of
+// blocks without direct feedthrough (integrators, strictly proper systems) may also come from
+// later blocks, which closes loops without making algebraic ones.
+Diagram random_diagram(std::mt19937& rng, int size) {
+  std::uniform_real_distribution<double> U(-2.0, 2.0), P(0.3, 3.0);
+  Diagram d;
+  std::vector<std::string> outs;
+  std::vector<std::pair<std::string, bool>> pending;  // (input, may close a loop)
+  d.add("Sine", "src0", {{"amplitude", P(rng)}, {"frequency", P(rng)}, {"bias", U(rng)}});
+  d.add("Step", "src1", {{"time", 0.0}, {"final", U(rng)}});
+  outs = {"src0.y", "src1.y"};
+  for (int k = 0; k < size; ++k) {
+    const std::string name = "b" + std::to_string(k);
+    std::vector<std::string> inputs;
+    bool loop_ok = false;
+    switch (rng() % 12) {
+      case 0:
+        d.add("Gain", name, {{"k", U(rng)}});
+        inputs = {"u"};
+        break;
+      case 1:
+        d.add("Sum", name, {{"signs", "+-"}});
+        inputs = {"u1", "u2"};
+        break;
+      case 2:
+        d.add("Product", name, {{"ops", "**"}});
+        inputs = {"u1", "u2"};
+        break;
+      case 3:
+        d.add("TransferFunction", name, {{"num", {P(rng)}}, {"den", {1.0, P(rng), P(rng)}}});
+        inputs = {"u"};
+        loop_ok = true;
+        break;
+      case 4:
+        d.add("TransferFunction", name, {{"num", {U(rng), P(rng)}}, {"den", {1.0, P(rng)}}});
+        inputs = {"u"};  // proper: feedthrough
+        break;
+      case 5:
+        d.add("Integrator", name, {{"x0", {U(rng)}}});
+        inputs = {"u"};
+        loop_ok = true;
+        break;
+      case 6:
+        d.add("Saturation", name, {{"lower", -P(rng)}, {"upper", P(rng)}});
+        inputs = {"u"};
+        break;
+      case 7:
+        d.add("PID", name, {{"kp", P(rng)}, {"ki", P(rng)}, {"kd", 0.1 * P(rng)}});
+        inputs = {"r", "y"};
+        break;
+      case 8:
+        d.add("Polynomial", name, {{"coeffs", {U(rng), U(rng), U(rng)}}});
+        inputs = {"x"};
+        break;
+      case 9:
+        d.add("StateSpace", name,
+              {{"A", {{-P(rng), U(rng)}, {U(rng), -P(rng)}}},
+               {"B", {{U(rng)}, {U(rng)}}},
+               {"C", {{U(rng), U(rng)}}},
+               {"D", {{U(rng)}}}});
+        inputs = {"u"};
+        break;
+      case 10:
+        d.add("QuadraticMap", name, {});
+        inputs = {"x"};
+        break;
+      default:
+        d.add("Abs", name, {});
+        inputs = {"u"};
+        break;
+    }
+    for (const auto& in : inputs) {
+      if (loop_ok && rng() % 2 == 0) {
+        pending.push_back({name + "." + in, true});
+      } else {
+        d.connect(outs[rng() % outs.size()], name + "." + in);
+      }
+    }
+    outs.push_back(d.entry(name).block->outputs().size() == 1
+                       ? name + "." + d.entry(name).block->outputs()[0].name
+                       : name + ".y");
+  }
+  for (const auto& p : pending) d.connect(outs[rng() % outs.size()], p.first);
+  return d;
+}
+
+}  // namespace
+
+TEST(Jacobian, AssembledMatchesCentralDifferencesOnRandomDiagrams) {
+  std::mt19937 rng(20261216);
+  int checked = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const Diagram d = random_diagram(rng, 4 + trial % 12);
+    const Model m(d);
+    if (m.num_states() == 0) continue;
+    SimOptions o;
+    o.rtol = 1e-8;
+    o.atol = 1e-10;
+    o.max_step = 0.05;
+    for (double t : {0.05, 0.4}) {
+      JacobianAt J;
+      try {
+        J = jacobian_at(m, until(o, t));
+      } catch (const SolverError&) {
+        continue;  // a random loop may blow up; the point is the Jacobian where it does not
+      }
+      bool finite = true;
+      for (double v : J.central) finite = finite && std::isfinite(v) && std::fabs(v) < 1e8;
+      if (!finite) continue;
+      expect_matches(J, 1e-5, "random diagram " + std::to_string(trial));
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 60);
+}
+
+TEST(Jacobian, ColouringOfAChainNeedsTwoDirectionsAndLoopsSideBySideTheirSize) {
+  Diagram chain;
+  chain.add("Step", "u", {{"time", 0.0}});
+  std::string prev = "u.y";
+  for (int k = 0; k < 50; ++k) {
+    const std::string name = "lag" + std::to_string(k);
+    chain.add("TransferFunction", name, {{"num", {1.0}}, {"den", {0.1, 1.0}}});
+    chain.connect(prev, name + ".u");
+    prev = name + ".y";
+  }
+  SimOptions o;
+  const JacobianAt J = jacobian_at(Model(chain), until(o, 0.5));
+  EXPECT_EQ(J.colours, 2);
+  int nnz = 0;
+  for (char c : J.structural) nnz += c;
+  EXPECT_EQ(nnz, 50 + 49);  // the diagonal and the subdiagonal: nothing more
+  expect_matches(J, 1e-6, "chain");
+}
