@@ -22,3 +22,9 @@ target_compile_definitions(bench_ensemble PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT
 add_executable(bench_lag_chain lag_chain_bench.cpp)
 target_link_libraries(bench_lag_chain PRIVATE blocksim SUNDIALS::cvode SUNDIALS::nvecserial
                       SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband blocksim_warnings)
+
+# Many loops in one model: 200 DC-motor PI loops against hand-written band and KLU CVODE.
+add_executable(bench_loops loops_bench.cpp)
+target_link_libraries(bench_loops PRIVATE blocksim SUNDIALS::cvode SUNDIALS::nvecserial
+                      SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband SUNDIALS::sunmatrixsparse
+                      SUNDIALS::sunlinsolklu blocksim_warnings)

@@ -1,9 +1,10 @@
 // Large diagrams: a chain of N first-order lags 1/(s + 1) (TransferFunction blocks) driven by a
 // unit step, t in [0, 10] s, 101 outputs of the last lag, rtol 1e-6, atol 1e-9, BDF, for
 // N = 10, 100, 1000, 10000; against a hand-written C++ program that calls CVODE directly with
-// a band linear solver (upper 0, lower 1) on the same equations x_i' = x_{i-1} - x_i. Prints
-// the compile time, the run time, steps, RHS and Jacobian evaluations of each, the ratio, and
-// the growth exponent of the run time from N = 1000 to 10000.
+// a band linear solver (upper 0, lower 1) and the exact Jacobian on the same equations
+// x_i' = x_{i-1} - x_i. Prints the time to load the chain's JSON and compile it, the run time,
+// steps, RHS and Jacobian evaluations and peak memory of each, the ratio, and the growth
+// exponent of the run time from N = 1000 to 10000.
 //
 //   bench_lag_chain [repetitions]
 #include <cvode/cvode.h>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "blocksim/diagram.hpp"
+#include "blocksim/diagram_file.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/simulator.hpp"
 #include "timing.hpp"
@@ -31,23 +33,35 @@ using bench::clock_type;
 using bench::median;
 using bench::seconds_since;
 
-blocksim::Diagram chain(int n) {
-  blocksim::Diagram d;
-  d.add("Step", "ref", {{"time", 0.0}});
-  std::string prev = "ref.y";
-  for (int i = 1; i <= n; ++i) {
-    const std::string name = "lag" + std::to_string(i);
-    d.add("TransferFunction", name, {{"num", {1.0}}, {"den", {1.0, 1.0}}});
-    d.connect(prev, name + ".u");
-    prev = name + ".y";
-  }
-  return d;
+// The chain as a diagram file's text, as a user would load it.
+std::string chain_json(int n) {
+  std::string s =
+      R"({"version": 1, "blocks": [{"name": "ref", "type": "Step", "params": {"time": 0}})";
+  for (int i = 1; i <= n; ++i)
+    s += R"(, {"name": "lag)" + std::to_string(i) +
+         R"(", "type": "TransferFunction", "params": {"num": [1], "den": [1, 1]}})";
+  s += R"(], "connections": [["ref.y", "lag1.u"])";
+  for (int i = 2; i <= n; ++i)
+    s += R"(, ["lag)" + std::to_string(i - 1) + R"(.y", "lag)" + std::to_string(i) + R"(.u"])";
+  return s + "]}";
 }
 
 struct Hand {
-  double last = 0;
+  double last = 0, peak_mib = 0;
   long steps = 0, rhs = 0, jac = 0;
 };
+
+// df/dx: -1 on the diagonal, 1 below it.
+int jacobian(sunrealtype, N_Vector, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector,
+             N_Vector) {
+  const long n = *static_cast<const long*>(data);
+  for (long j = 0; j < n; ++j) {
+    sunrealtype* col = SUNBandMatrix_Column(J, j);
+    SM_COLUMN_ELEMENT_B(col, j, j) = -1.0;
+    if (j + 1 < n) SM_COLUMN_ELEMENT_B(col, j + 1, j) = 1.0;
+  }
+  return 0;
+}
 
 int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
   const long n = *static_cast<const long*>(data);
@@ -74,6 +88,7 @@ Hand handwritten(long n) {
   SUNMatrix a = SUNBandMatrix(n, 0, 1, ctx);
   SUNLinearSolver ls = SUNLinSol_Band(y, a, ctx);
   check(CVodeSetLinearSolver(mem, ls, a));
+  check(CVodeSetJacFn(mem, jacobian));
   check(CVodeSetMaxNumSteps(mem, 100000));
   Hand h;
   sunrealtype t = 0;
@@ -87,6 +102,7 @@ Hand handwritten(long n) {
   CVodeGetNumLinRhsEvals(mem, &nfels);
   CVodeGetNumJacEvals(mem, &h.jac);
   h.rhs = nfe + nfels;
+  h.peak_mib = bench::peak_memory_mib();
   CVodeFree(&mem);
   SUNLinSolFree(ls);
   SUNMatDestroy(a);
@@ -101,16 +117,18 @@ int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   std::printf(
       "chain of N lags 1/(s+1), step input, t = [0, 10] s, 101 outputs, rtol 1e-6, "
-      "atol 1e-9, median of %d\n",
+      "atol 1e-9, median of %d; hand-written: band LU with the exact Jacobian\n",
       reps);
-  std::printf("%7s %10s %10s %10s %7s %8s %5s %7s %8s %5s %9s\n", "N", "compile", "blocksim",
-              "hand", "ratio", "steps", "jac", "rhs", "h.steps", "h.jac", "solver");
+  std::printf("%6s %8s %8s %9s %9s %6s %6s %4s %6s %6s %4s %7s %7s  %s\n", "N", "load", "compile",
+              "blocksim", "hand", "ratio", "steps", "jac", "rhs", "h.stp", "h.jac", "MiB", "h.MiB",
+              "solver / jacobian");
   double t1000 = 0, t10000 = 0;
   for (int n : {10, 100, 1000, 10000}) {
-    const blocksim::Diagram d = chain(n);
-    std::vector<double> tc, te, th;
+    const std::string text = chain_json(n);
+    std::vector<double> tl, tc, te, th;
     blocksim::Result r;
     Hand h;
+    double peak = 0;
     blocksim::SimOptions o;
     o.t_end = 10;
     o.output_step = 0.1;
@@ -119,11 +137,18 @@ int main(int argc, char** argv) {
     o.log = {"lag" + std::to_string(n) + ".y"};
     for (int k = 0; k < reps; ++k) {
       auto t0 = clock_type::now();
-      const blocksim::Model m(d);
+      const blocksim::DiagramFile f =
+          blocksim::load_diagram_json(blocksim::parse_json_text(text, "chain"), "chain");
+      tl.push_back(seconds_since(t0));
+      t0 = clock_type::now();
+      const blocksim::Model m(f.diagram);
       tc.push_back(seconds_since(t0));
+      bench::reset_peak_memory();
       t0 = clock_type::now();
       r = blocksim::simulate(m, o);
       te.push_back(seconds_since(t0));
+      peak = bench::peak_memory_mib();
+      bench::reset_peak_memory();
       t0 = clock_type::now();
       h = handwritten(n);
       th.push_back(seconds_since(t0));
@@ -131,13 +156,15 @@ int main(int argc, char** argv) {
     const double e = median(te), hw = median(th);
     if (n == 1000) t1000 = e;
     if (n == 10000) t10000 = e;
-    std::printf("%7d %9.4fs %9.4fs %9.4fs %7.3f %8ld %5ld %7ld %8ld %5ld  %s\n", n, median(tc), e,
-                hw, e / hw, r.stats.steps, r.stats.jac_evals, r.stats.rhs_evals, h.steps, h.jac,
-                r.linear_solver.c_str());
+    std::printf(
+        "%6d %7.4fs %7.4fs %8.4fs %8.4fs %6.3f %6ld %4ld %6ld %6ld %4ld %7.1f %7.1f  %s / %s\n", n,
+        median(tl), median(tc), e, hw, e / hw, r.stats.steps, r.stats.jac_evals, r.stats.rhs_evals,
+        h.steps, h.jac, peak, h.peak_mib, r.linear_solver.c_str(), r.jacobian.c_str());
     const double diff = std::fabs(r.column(o.log[0]).back() - h.last);
     if (diff > 1e-5) std::printf("  (last output differs by %.2e)\n", diff);
   }
   std::printf("growth exponent of the run time from N = 1000 to 10000: %.3f\n",
               std::log(t10000 / t1000) / std::log(10.0));
+  std::printf("(MiB: the process's peak resident memory during that run, libraries included)\n");
   return 0;
 }

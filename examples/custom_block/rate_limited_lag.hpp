@@ -28,8 +28,10 @@ class RateLimitedLag : public blocksim::Block {
   void calc_output(const blocksim::Context& ctx, int port, double* y) const override;
   void calc_derivatives(const blocksim::Context& ctx, double* dx) const override;
   void calc_zero_crossings(const blocksim::Context& ctx, double* g) const override;
+  void calc_partials(const blocksim::Context& ctx, double* values) const override;
 
  private:
+  void declare_jacobian();
   Params p_;
 };
 // [tutorial-block]

@@ -11,6 +11,7 @@
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/diagram_file.hpp"
+#include "blocksim/plugin.hpp"
 #include "blocksim/simulator.hpp"
 #include "test_support.hpp"
 
@@ -203,4 +204,33 @@ TEST(Jacobian, ColouringOfAChainNeedsTwoDirectionsAndLoopsSideBySideTheirSize) {
   for (char c : J.structural) nnz += c;
   EXPECT_EQ(nnz, 50 + 49);  // the diagonal and the subdiagonal: nothing more
   expect_matches(J, 1e-6, "chain");
+}
+
+TEST(Jacobian, APluginBlockWithoutPartialsIsDifferentiatedNumerically) {
+  load_plugin(TEST_GOOD_PLUGIN);  // TestDoubler, y = 2 u, declares no Jacobian
+  Diagram d;
+  d.add("Sine", "src", {{"frequency", 3.0}});
+  d.add("Sum", "err", {{"signs", "+-"}});
+  d.add("TestDoubler", "twice");
+  d.add("TransferFunction", "plant", {{"num", {1.0}}, {"den", {1.0, 0.5, 1.0}}});
+  d.connect("src.y", "err.u1");
+  d.connect("plant.y", "err.u2");
+  d.connect("err.y", "twice.u");
+  d.connect("twice.y", "plant.u");
+  SimOptions o;
+  o.rtol = 1e-9;
+  o.atol = 1e-12;
+  const Model m(d);
+  const JacobianAt J = jacobian_at(m, until(o, 1.3));
+  EXPECT_GE(J.numeric_blocks, 1);
+  expect_matches(J, 1e-6, "plugin loop");
+  // The closed loop x'' + 0.5 x' + x = 2 (sin 3t - x): both Jacobians give the same run.
+  o.output_step = 0.01;
+  o.t_end = 5;
+  const Result a = simulate(m, o);
+  o.jacobian = JacobianMethod::DifferenceQuotient;
+  const Result b = simulate(m, o);
+  ASSERT_EQ(a.t.size(), b.t.size());
+  for (std::size_t i = 0; i < a.t.size(); ++i)
+    EXPECT_NEAR(a.column("plant.y")[i], b.column("plant.y")[i], 1e-7);
 }
