@@ -68,22 +68,24 @@ void EventInstant::init_block(int b, std::vector<char>& done) {
   EventContext ec = ev_.event_context(b);
   ev_.changed = false;
   ev_.guarded(b, [&] { fb.block->initialize(ec); });
-  // Only a block that set its states changes what later blocks see (evaluating everything after
-  // every block made the start quadratic in the size of the model).
-  if (ev_.changed) ev_.eval_outputs(false);
   ev_.changed = false;
-  ev_.nonfinite.clear();
 }
 
 void EventInstant::start(double t0) {
   ev_.set_frame(t0, ev_.x.data());
-  // Initialise in evaluation order with the inputs available, re-evaluating after blocks that
-  // set states (modes), so that e.g. a Saturation starts in the mode its input implies.
-  ev_.eval_outputs(false);
-  ev_.nonfinite.clear();
+  // Initialise in evaluation order with the inputs available, so that e.g. a Saturation starts
+  // in the mode its input implies: each block just before its first output is evaluated, so it
+  // sees its drivers as they are after their own initialisation. One pass: linear in the size
+  // (re-evaluating everything after each block that set a mode made the start quadratic).
+  ev_.eval_outputs(false);  // from the initial states, for inputs read without feedthrough
   std::vector<char> done(ev_.model().blocks().size(), 0);
-  for (int b : ev_.evaluation_order()) init_block(b, done);
-  for (std::size_t b = 0; b < ev_.model().blocks().size(); ++b)
+  const std::vector<int> order = ev_.evaluation_order();
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    init_block(order[k], done);
+    ev_.eval_output_step(k);
+  }
+  ev_.nonfinite.clear();
+  for (std::size_t b = 0; b < ev_.model().blocks().size(); ++b)  // blocks without outputs
     init_block(static_cast<int>(b), done);
   for (auto& c : samples_) {  // first hit at or after t0
     const SampleTime& s = ev_.block(c.block).block->sample_times()[c.sample];

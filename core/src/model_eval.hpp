@@ -43,6 +43,15 @@ class ModelEval {
   // only those the zero-crossing functions read, for CVODE's root function. Outputs nothing
   // integrated reads (measurements, displays, logged-only signals) wait for accepted points.
   bool eval_rhs_outputs() { return eval_some(rhs_eval_); }
+  // Step k of the schedule alone (the start initialises blocks between steps).
+  void eval_output_step(std::size_t k) {
+    const EvalStep& e = eval_[k];
+    try {
+      e.block->calc_output(*e.ctx, e.port, e.y);
+    } catch (...) {
+      rethrow_naming(e.flat);
+    }
+  }
   bool eval_root_outputs() { return eval_some(root_eval_); }
 
   // dx/dt at the frame (outputs evaluated). 0, or 1 for a non-finite derivative (noted).

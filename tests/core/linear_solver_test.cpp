@@ -138,8 +138,14 @@ class CountingPassThrough : public Block {
   long* count_;
 };
 
-long evaluations_of_the_first_block(int n) {
+// With `modes`, a Saturation after every lag: each sets its mode in initialize().
+long evaluations_of_the_first_block(int n, bool modes = false) {
   Diagram d = lag_chain(n, 0.05);
+  for (int k = 1; modes && k <= n; ++k) {
+    const std::string s = "sat" + std::to_string(k);
+    d.add("Saturation", s, {{"lower", -0.5}, {"upper", 0.5}});
+    d.connect("lag" + std::to_string(k) + ".y", s + ".u");
+  }
   long count = 0;
   d.add_block("probe", std::make_shared<CountingPassThrough>(&count));
   d.connect("ref.y", "probe.u");
@@ -158,4 +164,10 @@ TEST(LinearSolver, TheStartIsLinearInTheSizeOfTheModel) {
   const long small = evaluations_of_the_first_block(50);
   const long large = evaluations_of_the_first_block(400);
   EXPECT_LT(large, small + 20) << "50 lags: " << small << " evaluations, 400 lags: " << large;
+  // Blocks that set a mode at the start (a re-evaluation of everything after each made it
+  // quadratic again).
+  const long small_modes = evaluations_of_the_first_block(50, true);
+  const long large_modes = evaluations_of_the_first_block(400, true);
+  EXPECT_LT(large_modes, small_modes + 20)
+      << "50 saturations: " << small_modes << " evaluations, 400: " << large_modes;
 }
