@@ -127,10 +127,12 @@ int main(int argc, char** argv) {
   const double me = median(t_engine), mh = median(t_hand), mc = median(t_engine_compile);
   std::printf("DC-motor PI loop, t = [0, 0.5] s, 501 outputs, BDF, rtol 1e-6, atol 1e-9, %d runs\n",
               reps);
-  std::printf("  hand-written CVODE : median %9.1f us  (%ld steps, %ld RHS evaluations)\n", mh,
-              h.steps, h.rhs_evals);
-  std::printf("  blocksim (compiled): median %9.1f us  (%ld steps, %ld RHS evaluations)\n", me,
-              r.stats.steps, r.stats.rhs_evals);
+  std::printf(
+      "  hand-written CVODE : median %9.1f us  (%ld steps, %ld RHS evaluations, %ld Jacobians: "
+      "CVODE's difference quotients)\n",
+      mh, h.steps, h.rhs_evals, h.jac_evals);
+  std::printf("  blocksim (compiled): median %9.1f us  (%ld steps, %ld RHS evaluations, %ld Jacobians: %s)\n",
+              me, r.stats.steps, r.stats.rhs_evals, r.stats.jac_evals, r.jacobian.c_str());
   std::printf("  blocksim (build + compile + run): median %9.1f us\n", mc);
   std::printf("  ratio engine / hand-written: %.3f   (build+compile+run: %.3f)\n", me / mh,
               mc / mh);

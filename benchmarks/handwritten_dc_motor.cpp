@@ -81,6 +81,7 @@ Output run_dc_motor(double t_end, double dt, double kp, bool find_peak) {
   CVodeGetNumSteps(mem, &out.steps);
   CVodeGetNumRhsEvals(mem, &nfe);
   CVodeGetNumLinRhsEvals(mem, &nfels);
+  CVodeGetNumJacEvals(mem, &out.jac_evals);
   out.rhs_evals = nfe + nfels;
   CVodeFree(&mem);
   SUNLinSolFree(ls);

@@ -7,7 +7,7 @@ namespace handwritten {
 
 struct Output {
   std::vector<double> t, angle;
-  long steps = 0, rhs_evals = 0;
+  long steps = 0, rhs_evals = 0, jac_evals = 0;
   double peak = 0;  // the largest angle (with find_peak: located as a zero of the speed)
 };
 

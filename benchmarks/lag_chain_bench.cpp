@@ -30,6 +30,7 @@
 namespace {
 
 using bench::clock_type;
+double hand_base = 0;  // resident memory before a hand-written run
 using bench::median;
 using bench::seconds_since;
 
@@ -102,7 +103,7 @@ Hand handwritten(long n) {
   CVodeGetNumLinRhsEvals(mem, &nfels);
   CVodeGetNumJacEvals(mem, &h.jac);
   h.rhs = nfe + nfels;
-  h.peak_mib = bench::peak_memory_mib();
+  h.peak_mib = bench::peak_memory_mib() - hand_base;
   CVodeFree(&mem);
   SUNLinSolFree(ls);
   SUNMatDestroy(a);
@@ -143,12 +144,12 @@ int main(int argc, char** argv) {
       t0 = clock_type::now();
       const blocksim::Model m(f.diagram);
       tc.push_back(seconds_since(t0));
-      bench::reset_peak_memory();
+      const double base = bench::reset_peak_memory();
       t0 = clock_type::now();
       r = blocksim::simulate(m, o);
       te.push_back(seconds_since(t0));
-      peak = bench::peak_memory_mib();
-      bench::reset_peak_memory();
+      peak = bench::peak_memory_mib() - base;
+      hand_base = bench::reset_peak_memory();
       t0 = clock_type::now();
       h = handwritten(n);
       th.push_back(seconds_since(t0));
@@ -165,6 +166,6 @@ int main(int argc, char** argv) {
   }
   std::printf("growth exponent of the run time from N = 1000 to 10000: %.3f\n",
               std::log(t10000 / t1000) / std::log(10.0));
-  std::printf("(MiB: the process's peak resident memory during that run, libraries included)\n");
+  std::printf("(MiB: resident memory the run added at its peak, results included)\n");
   return 0;
 }

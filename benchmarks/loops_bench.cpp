@@ -30,6 +30,7 @@
 namespace {
 
 using bench::clock_type;
+double hand_base = 0;  // resident memory before a hand-written run
 using bench::median;
 using bench::seconds_since;
 
@@ -147,7 +148,7 @@ Hand handwritten(bool sparse) {
   CVodeGetNumLinRhsEvals(mem, &nfels);
   CVodeGetNumJacEvals(mem, &h.jac);
   h.rhs = nfe + nfels;
-  h.peak_mib = bench::peak_memory_mib();
+  h.peak_mib = bench::peak_memory_mib() - hand_base;
   CVodeFree(&mem);
   SUNLinSolFree(ls);
   SUNMatDestroy(a);
@@ -174,16 +175,16 @@ int main(int argc, char** argv) {
   Hand hb, hs;
   double peak = 0;
   for (int k = 0; k < reps; ++k) {  // interleaved, so drifts of the machine hit all alike
-    bench::reset_peak_memory();
+    double base = bench::reset_peak_memory();
     auto t0 = clock_type::now();
     r = blocksim::simulate(m, o);
     te.push_back(seconds_since(t0));
-    peak = bench::peak_memory_mib();
-    bench::reset_peak_memory();
+    peak = bench::peak_memory_mib() - base;
+    hand_base = bench::reset_peak_memory();
     t0 = clock_type::now();
     hb = handwritten(false);
     tb.push_back(seconds_since(t0));
-    bench::reset_peak_memory();
+    hand_base = bench::reset_peak_memory();
     t0 = clock_type::now();
     hs = handwritten(true);
     ts.push_back(seconds_since(t0));
@@ -208,6 +209,7 @@ int main(int argc, char** argv) {
   std::printf("  %-22s %8.4f s  %6ld steps %5ld jac %7ld rhs  %6.1f MiB\n", "hand-written, KLU", s_,
               hs.steps, hs.jac, hs.rhs, hs.peak_mib);
   std::printf("  ratio blocksim / faster hand-written: %.3f\n", e / best);
+  std::printf("  (MiB: resident memory the run added at its peak, results included)\n");
   std::printf("  max |angle difference| (blocksim - hand-written band): %.2e\n", diff);
   return 0;
 }

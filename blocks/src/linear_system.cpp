@@ -9,19 +9,44 @@ namespace blocksim {
 using Eigen::Map;
 using Eigen::VectorXd;
 
+// Small systems (every transfer function of ordinary order) by plain loops: Eigen's dynamic-size
+// matrix-vector product costs more in dispatch than the arithmetic (a chain of 10,000 first-order
+// lags spent a third of its right-hand side there).
+constexpr int kSmall = 16;
+
 void LinearSystem::output(const double* x, const double* u, double* y) const {
-  Map<VectorXd> yv(y, outputs());
-  if (states() > 0)
-    yv.noalias() = C * Map<const VectorXd>(x, states());
+  const int n = states(), m = inputs(), p = outputs();
+  if (n <= kSmall && m <= kSmall) {
+    for (int i = 0; i < p; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < n; ++j) s += C(i, j) * x[j];
+      for (int j = 0; j < m; ++j) s += D(i, j) * u[j];
+      y[i] = s;
+    }
+    return;
+  }
+  Map<VectorXd> yv(y, p);
+  if (n > 0)
+    yv.noalias() = C * Map<const VectorXd>(x, n);
   else
     yv.setZero();
-  if (inputs() > 0) yv.noalias() += D * Map<const VectorXd>(u, inputs());
+  if (m > 0) yv.noalias() += D * Map<const VectorXd>(u, m);
 }
 
 void LinearSystem::derivatives(const double* x, const double* u, double* dx) const {
-  Map<VectorXd> d(dx, states());
-  d.noalias() = A * Map<const VectorXd>(x, states());
-  if (inputs() > 0) d.noalias() += B * Map<const VectorXd>(u, inputs());
+  const int n = states(), m = inputs();
+  if (n <= kSmall && m <= kSmall) {
+    for (int i = 0; i < n; ++i) {
+      double s = 0.0;
+      for (int j = 0; j < n; ++j) s += A(i, j) * x[j];
+      for (int j = 0; j < m; ++j) s += B(i, j) * u[j];
+      dx[i] = s;
+    }
+    return;
+  }
+  Map<VectorXd> d(dx, n);
+  d.noalias() = A * Map<const VectorXd>(x, n);
+  if (m > 0) d.noalias() += B * Map<const VectorXd>(u, m);
 }
 
 void LinearSystem::check_shapes() const {

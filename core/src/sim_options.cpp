@@ -13,7 +13,7 @@ const ParamTable<SimOptions>& sim_option_table() {
           .number("t_start", &S::t_start, "s", "start time")
           .number("t_end", &S::t_end, "s", "final time; must be > t_start")
           .choice("solver", &S::method,
-                  "bdf: BDF with Newton and dense LU (stiff); adams: Adams-Moulton (non-stiff)",
+                  "bdf: BDF with Newton (stiff); adams: Adams-Moulton (non-stiff)",
                   {{"bdf", Method::Bdf}, {"adams", Method::Adams}})
           .choice("linear_solver", &S::linear_solver,
                   "Newton's linear solver: dense LU; band LU over the Jacobian's band; sparse: "
