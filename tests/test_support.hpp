@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "blocksim/jacobian.hpp"
 #include "blocksim/sim_options.hpp"
 
 // Expects `stmt` to throw E whose message contains every one of the given fragments.
@@ -43,4 +45,34 @@ inline std::vector<std::string> shipped_diagrams() {
       out.push_back(e.path().string());
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// Jacobian checks (blocksim/jacobian.hpp): |assembled - central| <= tol * (1 + the row's largest
+// entry), and the central differences are (to the same tolerance) zero outside the pattern.
+inline void expect_matches(const blocksim::JacobianAt& J, double tol, const std::string& where) {
+  const int n = J.n;
+  int reported = 0;
+  for (int i = 0; i < n; ++i) {
+    double scale = 1.0;
+    for (int j = 0; j < n; ++j) scale = std::max(scale, std::fabs(J.central[i * n + j]));
+    for (int j = 0; j < n && reported < 5; ++j) {
+      const double a = J.assembled[i * n + j], c = J.central[i * n + j];
+      const bool ok = std::fabs(a - c) <= tol * scale;
+      const bool inside = J.structural[i * n + j] || std::fabs(c) <= tol * scale;
+      if (!ok || !inside) ++reported;
+      EXPECT_TRUE(ok) << where << ": d(dx" << i << ")/dx" << j << " assembled " << a << ", central "
+                      << c << " (row scale " << scale << ")";
+      EXPECT_TRUE(inside) << where << ": d(dx" << i << ")/dx" << j << " = " << c
+                          << " is outside the composed pattern";
+    }
+  }
+}
+
+// `base` run to t, with output only at the start and at t.
+inline blocksim::SimOptions run_until(const blocksim::SimOptions& base, double t) {
+  blocksim::SimOptions o = base;
+  o.t_end = t;
+  o.output_step = 0;
+  o.output_times = {o.t_start, t};
+  return o;
 }

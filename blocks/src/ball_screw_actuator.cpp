@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "support.hpp"
+
 namespace blocksim {
 
 namespace {
@@ -42,6 +44,30 @@ BallScrewActuator::BallScrewActuator(const Params& p) : p_(p), k_torque_(p.k_a *
     add_zero_crossing("v_upper");
     add_zero_crossing("v_lower");
   }
+  declare_partial(Of::output(kPosition), Wrt::state(0));
+  declare_partial(Of::output(kVelocity), Wrt::state(1));
+  declare_partial(Of::output(kTorque), Wrt::input(kVoltage));
+  declare_partial(Of::derivative(0), Wrt::state(1));
+  declare_partial(Of::derivative(1), Wrt::state(1));
+  declare_partial(Of::derivative(1), Wrt::input(kVoltage));
+  declare_partial(Of::derivative(1), Wrt::input(kLoad));
+  provide_partials();
+  pattern_ = jacobian_pattern();
+}
+
+void BallScrewActuator::calc_partials(const Context& ctx, double* values) const {
+  // std::clamp's branches: the slope of sat(V) is 0 strictly outside [-v_max, v_max].
+  const double v = ctx.in(kVoltage);
+  const double dtorque = v < -p_.v_max || p_.v_max < v ? 0.0 : k_torque_;
+  support::LocalJacobian J = {};  // rows dx, dw, position, velocity, torque; columns x, w, V, load
+  J[2][0] = 1.0;
+  J[3][1] = p_.k_m;
+  J[4][2] = dtorque;
+  J[0][1] = p_.k_m;
+  J[1][1] = -p_.b_m / p_.j_m;
+  J[1][2] = dtorque / p_.j_m;
+  J[1][3] = -1.0 / p_.j_m;
+  support::scatter(J, pattern_, 2, values);
 }
 
 double BallScrewActuator::torque(const Context& ctx) const {

@@ -26,7 +26,15 @@ const ParamTable<DeadZone::Params>& DeadZone::param_table() {
   return t;
 }
 
-DeadZone::DeadZone(const Params& p) : PiecewiseBlock(p.width, edges(p)) {}
+DeadZone::DeadZone(const Params& p) : PiecewiseBlock(p.width, edges(p)) {
+  declare_diagonal(Of::output(0), Wrt::input(0), width_);
+  provide_partials();
+}
+
+void DeadZone::calc_partials(const Context& ctx, double* values) const {
+  const double* m = ctx.xd();
+  for (int k = 0; k < width_; ++k) values[k] = m[k] > 0 || m[k] < 0 ? 1.0 : 0.0;
+}
 
 void DeadZone::calc_output(const Context& ctx, int, double* y) const {
   const double* u = ctx.input(0);

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "support.hpp"
+
 namespace blocksim {
 
 namespace {
@@ -54,6 +56,42 @@ DelayRobustSMC::DelayRobustSMC(const Params& p)
   add_output("S", 1, Feedthrough::inputs({kYRef, kYPred, kYDotPred, kYRefDot}));
   add_output("e", 1, Feedthrough::inputs({kYRef, kYPred}));
   add_output("rho", 1, Feedthrough::all());
+  for (int q = 0; q < 5; ++q) declare_partial(Of::output(kU), Wrt::input(q));
+  for (int q : {kYRef, kYPred, kYDotPred, kYRefDot}) declare_partial(Of::output(kS), Wrt::input(q));
+  for (int q : {kYRef, kYPred}) declare_partial(Of::output(kE), Wrt::input(q));
+  for (int q : {kYPred, kYDotPred, kYRefDot, kYRefDDot})
+    declare_partial(Of::output(kRho), Wrt::input(q));
+  provide_partials();
+  pattern_ = jacobian_pattern();
+}
+
+void DelayRobustSMC::calc_partials(const Context& ctx, double* values) const {
+  // Columns: the inputs; d|a| = sign(a) da (0 at a = 0).
+  auto sgn = [](double a) { return a > 0 ? 1.0 : (a < 0 ? -1.0 : 0.0); };
+  const double y_ref = ctx.in(kYRef), yp = ctx.in(kYPred), yp_dot = ctx.in(kYDotPred);
+  const double yref_dot = ctx.in(kYRefDot), yref_ddot = ctx.in(kYRefDDot);
+  const double e = y_ref - yp, e_dot = yref_dot - yp_dot, s = e_dot + p_.lambda * e;
+  const double w2 = w_hat_ * w_hat_, w12 = p_.w_n1 * p_.w_n1;
+  const double f_hat = -2.0 * zeta_hat_ * w_hat_ * yp_dot - w2 * yp;
+  const double u_eq = (yref_ddot - f_hat + p_.lambda * e_dot) / w2;
+  const double kd = 2.0 * (p_.zeta_2 * p_.w_n2 - zeta_hat_ * w_hat_), kp = p_.w_n2 * p_.w_n2 - w2;
+  const double rho = (kd * std::fabs(yp_dot) + kp * std::fabs(yp) + p_.eta) / w12 +
+                     (w2 / w12 - 1.0) * std::fabs(u_eq);
+  const double sw = switching(ctx, s), dsw = switching_slope(s);
+  double de[5] = {1.0, -1.0, 0.0, 0.0, 0.0}, dedot[5] = {0.0, 0.0, -1.0, 1.0, 0.0};
+  double dfhat[5] = {0.0, -w2, -2.0 * zeta_hat_ * w_hat_, 0.0, 0.0};
+  double dfbound[5] = {0.0, kp * sgn(yp), kd * sgn(yp_dot), 0.0, 0.0};
+  support::LocalJacobian J = {};  // rows u, S, e, rho
+  for (int c = 0; c < 5; ++c) {
+    const double ds = dedot[c] + p_.lambda * de[c];
+    const double dueq = ((c == kYRefDDot ? 1.0 : 0.0) - dfhat[c] + p_.lambda * dedot[c]) / w2;
+    const double drho = dfbound[c] / w12 + (w2 / w12 - 1.0) * sgn(u_eq) * dueq;
+    J[kU][c] = dueq + drho * sw + rho * dsw * ds;
+    J[kS][c] = ds;
+    J[kE][c] = de[c];
+    J[kRho][c] = drho;
+  }
+  support::scatter(J, pattern_, 0, values);
 }
 
 SlidingModeBase::Surface DelayRobustSMC::surface(const Context& ctx) const {

@@ -1,5 +1,7 @@
 #include "blocksim/blocks/demux.hpp"
 
+#include <algorithm>
+
 #include "support.hpp"
 
 namespace blocksim {
@@ -20,6 +22,15 @@ Demux::Demux(const Params& p) : widths_(support::parse_widths(p.widths)) {
   add_input("u", width);
   for (std::size_t i = 0; i < widths_.size(); ++i)
     add_output("y" + std::to_string(i + 1), widths_[i]);
+  for (std::size_t i = 0; i < widths_.size(); ++i)
+    declare_diagonal(Of::output(static_cast<int>(i)), Wrt::input(0, offsets_[i]), widths_[i]);
+  provide_partials();
+}
+
+void Demux::calc_partials(const Context&, double* values) const {
+  int n = 0;
+  for (int w : widths_) n += w;
+  std::fill(values, values + n, 1.0);
 }
 
 void Demux::calc_output(const Context& ctx, int port, double* y) const {

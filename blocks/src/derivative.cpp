@@ -22,6 +22,16 @@ Derivative::Derivative(const Params& p) : inv_tau_(1.0 / p.tau), width_(p.width)
   add_input("u", width_);
   add_output("y", width_);
   add_states(std::vector<double>(width_, 0.0));
+  declare_diagonal(Of::output(0), Wrt::input(0), width_);
+  declare_diagonal(Of::output(0), Wrt::state(0), width_);
+  declare_diagonal(Of::derivative(0), Wrt::input(0), width_);
+  declare_diagonal(Of::derivative(0), Wrt::state(0), width_);
+  provide_partials();
+}
+
+void Derivative::calc_partials(const Context&, double* values) const {
+  for (int r = 0; r < 4; ++r)
+    for (int k = 0; k < width_; ++k) *values++ = r % 2 == 0 ? inv_tau_ : -inv_tau_;
 }
 
 void Derivative::calc_output(const Context& ctx, int, double* y) const {

@@ -23,6 +23,25 @@ Gain::Gain(const Params& p) : k_(p.k), scalar_(p.k.size() == 1), width_(p.width)
     add_input("u", static_cast<int>(k_.cols()));
     add_output("y", static_cast<int>(k_.rows()));
   }
+  if (scalar_) {
+    declare_diagonal(Of::output(0), Wrt::input(0), width_);
+  } else {
+    for (Eigen::Index i = 0; i < k_.rows(); ++i)
+      for (Eigen::Index j = 0; j < k_.cols(); ++j)
+        if (k_(i, j) != 0.0)
+          declare_partial(Of::output(0, static_cast<int>(i)), Wrt::input(0, static_cast<int>(j)));
+  }
+  provide_partials();
+}
+
+void Gain::calc_partials(const Context&, double* values) const {
+  if (scalar_) {
+    for (int i = 0; i < width_; ++i) values[i] = k_(0, 0);
+    return;
+  }
+  for (Eigen::Index i = 0; i < k_.rows(); ++i)
+    for (Eigen::Index j = 0; j < k_.cols(); ++j)
+      if (k_(i, j) != 0.0) *values++ = k_(i, j);
 }
 
 void Gain::calc_output(const Context& ctx, int, double* y) const {

@@ -23,6 +23,7 @@ HitCrossing::HitCrossing(const Params& p) : level_(p.level) {
   add_output("t_last", 1, Feedthrough::none());
   add_discrete_states({0.0, 0.0});
   add_zero_crossing("level", parse_crossing(p.direction, "direction"));
+  provide_partials();  // the output is a discrete state: no continuous dependence
 }
 
 void HitCrossing::calc_output(const Context& ctx, int port, double* y) const {

@@ -63,6 +63,15 @@ Integrator::Integrator(const Params& p)
     if (has_lower_) add_zero_crossing(support::element_name("lower", k, width_));
   }
   if (reset_ != Reset::None) add_zero_crossing("reset");
+  declare_diagonal(Of::output(0), Wrt::state(0), width_);      // dy/dx = 1
+  declare_diagonal(Of::derivative(0), Wrt::input(0), width_);  // d(dx/dt)/du = 1, 0 when held
+  provide_partials();
+}
+
+void Integrator::calc_partials(const Context& ctx, double* values) const {
+  for (int i = 0; i < width_; ++i) values[i] = 1.0;
+  const double* m = limited_ ? ctx.xd() : nullptr;
+  for (int i = 0; i < width_; ++i) values[width_ + i] = !limited_ || m[i] == 0.0 ? 1.0 : 0.0;
 }
 
 void Integrator::calc_output(const Context& ctx, int, double* y) const {

@@ -1,5 +1,7 @@
 #include "blocksim/blocks/mux.hpp"
 
+#include <algorithm>
+
 #include "support.hpp"
 
 namespace blocksim {
@@ -18,6 +20,18 @@ Mux::Mux(const Params& p) : widths_(support::parse_widths(p.widths)) {
     width += widths_[i];
   }
   add_output("y", width);
+  int offset = 0;
+  for (std::size_t i = 0; i < widths_.size(); ++i) {
+    declare_diagonal(Of::output(0, offset), Wrt::input(static_cast<int>(i)), widths_[i]);
+    offset += widths_[i];
+  }
+  provide_partials();
+}
+
+void Mux::calc_partials(const Context&, double* values) const {
+  int n = 0;
+  for (int w : widths_) n += w;
+  std::fill(values, values + n, 1.0);
 }
 
 void Mux::calc_output(const Context& ctx, int, double* y) const {

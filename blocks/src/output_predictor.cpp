@@ -1,6 +1,7 @@
 #include "blocksim/blocks/output_predictor.hpp"
 
 #include "blocksim/blocks/delay_line.hpp"
+#include "support.hpp"
 
 namespace blocksim {
 namespace {
@@ -36,6 +37,33 @@ OutputPredictor::OutputPredictor(const Params& p) : p_(p) {
     request_step_hook();
     limit_step(p.delay);
   }
+  declare_partial(Of::output(0), Wrt::input(kY));
+  declare_partial(Of::output(0), Wrt::state(0));
+  declare_partial(Of::output(1), Wrt::input(kYDot));
+  declare_partial(Of::output(1), Wrt::state(1));
+  declare_partial(Of::derivative(0), Wrt::state(1));
+  declare_partial(Of::derivative(1), Wrt::state(0));
+  declare_partial(Of::derivative(1), Wrt::state(1));
+  declare_partial(Of::derivative(1), Wrt::input(kU));
+  provide_partials();
+  pattern_ = jacobian_pattern();
+}
+
+// With delay = 0 the delayed model is the model itself (x - m = 0); otherwise m comes from the
+// recorded history and does not depend on the present states.
+void OutputPredictor::calc_partials(const Context& ctx, double* values) const {
+  const double own = p_.delay == 0 ? 0.0 : 1.0;
+  const bool ydot = ctx.connected(kYDot);
+  support::LocalJacobian J = {};  // rows dx0, dx1, y_pred, yd_pred; columns x0, x1, y, u, y_dot
+  J[2][2] = 1.0;
+  J[2][0] = own;
+  J[3][4] = ydot ? 1.0 : 0.0;
+  J[3][1] = ydot ? own : 1.0;
+  J[0][1] = 1.0;
+  J[1][0] = -p_.wn * p_.wn;
+  J[1][1] = -2 * p_.zeta * p_.wn;
+  J[1][3] = p_.wn * p_.wn * p_.k;
+  support::scatter(J, pattern_, 2, values);
 }
 
 std::unique_ptr<Work> OutputPredictor::make_work() const {

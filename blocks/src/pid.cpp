@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "support.hpp"
+
 namespace blocksim {
 
 const ParamTable<Pid::Params>& Pid::param_table() {
@@ -52,6 +54,7 @@ Pid::Pid(const Params& p) : p_(p) {
     add_output("u", 1, Feedthrough::none());  // held between hits, updated at each hit
     add_discrete_states({p.i0, 0.0, 0.0});    // I, F, u
     add_sample_time(p.sample_time);
+    provide_partials();  // u is a discrete state: no continuous dependence
     return;
   }
   const bool feeds = p.kp != 0.0 || has_d_;
@@ -65,6 +68,19 @@ Pid::Pid(const Params& p) : p_(p) {
     add_zero_crossing("upper");
     add_zero_crossing("lower");
   }
+  const int nx = has_d_ ? 2 : 1, nu = error_input_ ? 1 : 2;
+  for (int j = 0; j < nx; ++j) declare_partial(Of::output(0), Wrt::state(j));
+  if (feeds)
+    for (int q = 0; q < nu; ++q) declare_partial(Of::output(0), Wrt::input(q));
+  if (windup_ != Windup::None)
+    for (int j = 0; j < nx; ++j) declare_partial(Of::derivative(0), Wrt::state(j));
+  for (int q = 0; q < nu; ++q) declare_partial(Of::derivative(0), Wrt::input(q));
+  if (has_d_) {
+    declare_partial(Of::derivative(1), Wrt::state(1));
+    for (int q = 0; q < nu; ++q) declare_partial(Of::derivative(1), Wrt::input(q));
+  }
+  provide_partials();
+  pattern_ = jacobian_pattern();
 }
 
 Pid::Errors Pid::errors(const Context& ctx) const {
@@ -124,6 +140,61 @@ void Pid::calc_zero_crossings(const Context& ctx, double* g) const {  // limited
   const double v = p_.kp * er.ep + x[0] + d;
   g[0] = std::isfinite(p_.u_max) ? v - p_.u_max : 1.0;
   g[1] = std::isfinite(p_.u_min) ? v - p_.u_min : 1.0;
+}
+
+// Rows of the local Jacobian: dx_i, dx_f, u; columns: x_i, x_f, then the inputs. Each branch of
+// saturate() and integrator_rate() is differentiated as it is taken there.
+void Pid::calc_partials(const Context& ctx, double* values) const {
+  const int nx = has_d_ ? 2 : 1, nu = error_input_ ? 1 : 2;
+  // d(e, e_p, e_d)/d(input q), local columns nx + q.
+  double de[2] = {0.0, 0.0}, dep[2] = {0.0, 0.0}, ded[2] = {0.0, 0.0};
+  if (error_input_) {
+    de[0] = dep[0] = ded[0] = 1.0;
+  } else {
+    de[0] = 1.0, dep[0] = p_.b, ded[0] = p_.c;  // r
+    de[1] = dep[1] = ded[1] = -1.0;             // y
+  }
+  const Errors er = errors(ctx);
+  const double* x = ctx.x();
+  const double d = has_d_ ? p_.kd * n_ * (er.ed - x[1]) : 0.0;
+  const double v = p_.kp * er.ep + x[0] + d;
+  const int ncol = nx + nu;
+  double dvu[4] = {1.0, has_d_ ? -p_.kd * n_ : 0.0, 0.0, 0.0};  // dv by local column
+  for (int q = 0; q < nu; ++q) dvu[nx + q] = p_.kp * dep[q] + (has_d_ ? p_.kd * n_ * ded[q] : 0.0);
+  support::LocalJacobian J = {};
+  const double sat_slope = v < p_.u_min || v > p_.u_max ? 0.0 : 1.0;
+  for (int c = 0; c < ncol; ++c) J[nx][c] = sat_slope * dvu[c];
+  // dx_i: rate = ki e
+  double drate[4] = {0.0, 0.0, 0.0, 0.0};
+  for (int q = 0; q < nu; ++q) drate[nx + q] = p_.ki * de[q];
+  const double rate = p_.ki * er.e;
+  for (int c = 0; c < ncol; ++c) {
+    double g = drate[c];
+    switch (windup_) {
+      case Windup::None:
+        break;
+      case Windup::Clamping:
+        if (rate > 0) {
+          const double lim = p_.kt * (p_.u_max - v);
+          g = rate <= std::max(0.0, lim) ? drate[c] : (lim > 0.0 ? -p_.kt * dvu[c] : 0.0);
+        } else if (rate < 0) {
+          const double lim = p_.kt * (p_.u_min - v);
+          g = rate >= std::min(0.0, lim) ? drate[c] : (lim < 0.0 ? -p_.kt * dvu[c] : 0.0);
+        } else {
+          g = 0.0;
+        }
+        break;
+      case Windup::BackCalculation:
+        g = drate[c] + p_.kb * (sat_slope - 1.0) * dvu[c];
+        break;
+    }
+    J[0][c] = g;
+  }
+  if (has_d_) {
+    J[1][1] = -n_;
+    for (int q = 0; q < nu; ++q) J[1][nx + q] = n_ * ded[q];
+  }
+  support::scatter(J, pattern_, nx, values);
 }
 
 // Forward Euler form: clamping stops the integration outright while v is past a limit.

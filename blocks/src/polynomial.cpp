@@ -1,5 +1,6 @@
 #include "blocksim/blocks/polynomial.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -33,6 +34,31 @@ ClampedPolynomial::ClampedPolynomial(std::vector<double> coeffs, double lower,
     add_discrete_states({0.0});
     add_zero_crossing("lower");
   }
+  declare_partial(Of::output(kY), Wrt::input(kX));
+  declare_partial(Of::output(kSlope), Wrt::input(kX));
+  declare_partial(Of::output(kRate), Wrt::input(kX));
+  declare_partial(Of::output(kRate), Wrt::input(kXDot));
+  provide_partials();
+}
+
+void ClampedPolynomial::calc_partials(const Context& ctx, double* values) const {
+  if (clamp_ && ctx.xd()[0] != 0.0) {  // the mode, as in calc_output: constant outputs
+    std::fill(values, values + 4, 0.0);
+    return;
+  }
+  // p, p' and p'' by Horner's rule.
+  const double x = ctx.in(kX);
+  double v = 0.0, d = 0.0, dd = 0.0;
+  for (double c : coeffs_) {
+    dd = dd * x + 2.0 * d;
+    d = d * x + v;
+    v = v * x + c;
+  }
+  const bool xdot = ctx.connected(kXDot);
+  values[0] = d;                                // dy/dx = p'
+  values[1] = dd;                               // dslope/dx = p''
+  values[2] = xdot ? dd * ctx.in(kXDot) : 0.0;  // drate/dx = p'' x_dot
+  values[3] = xdot ? d : 0.0;                   // drate/dx_dot = p'
 }
 
 void ClampedPolynomial::calc_output(const Context& ctx, int port, double* y) const {

@@ -23,6 +23,32 @@ Product::Product(const Params& p) : width_(p.width) {
   if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
   for (std::size_t i = 0; i < divide_.size(); ++i) add_input("u" + std::to_string(i + 1), width_);
   add_output("y", width_);
+  for (std::size_t i = 0; i < divide_.size(); ++i)
+    declare_diagonal(Of::output(0), Wrt::input(static_cast<int>(i)), width_);
+  provide_partials();
+}
+
+// dy/du_i = (the product of the other factors) * (1, or -1 / u_i^2 for a divisor), in the order
+// calc_output multiplies (no division by a factor, which may be 0).
+void Product::calc_partials(const Context& ctx, double* values) const {
+  const int n = static_cast<int>(divide_.size());
+  for (int i = 0; i < n; ++i) {
+    const double* ui = ctx.input(i);
+    for (int k = 0; k < width_; ++k) {
+      double d = 1.0;
+      for (int j = 0; j < n; ++j) {
+        const double uj = ctx.input(j)[k];
+        if (j == i) {
+          if (divide_[j]) d = -d / (ui[k] * ui[k]);
+        } else if (divide_[j]) {
+          d /= uj;
+        } else {
+          d *= uj;
+        }
+      }
+      *values++ = d;
+    }
+  }
 }
 
 void Product::calc_output(const Context& ctx, int, double* y) const {

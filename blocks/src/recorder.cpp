@@ -14,6 +14,12 @@ Recorder::Recorder(const Params& p) : width_(p.width) {
   if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
   add_input("u", width_);
   add_output("y", width_);
+  declare_diagonal(Of::output(0), Wrt::input(0), width_);
+  provide_partials();
+}
+
+void Recorder::calc_partials(const Context&, double* values) const {
+  for (int k = 0; k < width_; ++k) values[k] = 1.0;
 }
 
 void Recorder::calc_output(const Context& ctx, int, double* y) const {

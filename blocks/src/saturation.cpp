@@ -25,7 +25,15 @@ const ParamTable<Saturation::Params>& Saturation::param_table() {
   return t;
 }
 
-Saturation::Saturation(const Params& p) : PiecewiseBlock(p.width, limits(p)) {}
+Saturation::Saturation(const Params& p) : PiecewiseBlock(p.width, limits(p)) {
+  declare_diagonal(Of::output(0), Wrt::input(0), width_);
+  provide_partials();
+}
+
+void Saturation::calc_partials(const Context& ctx, double* values) const {
+  const double* m = ctx.xd();
+  for (int k = 0; k < width_; ++k) values[k] = m[k] == 0.0 ? 1.0 : 0.0;
+}
 
 void Saturation::calc_output(const Context& ctx, int, double* y) const {
   const double* u = ctx.input(0);

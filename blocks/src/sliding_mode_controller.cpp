@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "support.hpp"
+
 namespace blocksim {
 
 namespace {
@@ -25,6 +27,12 @@ SlidingModeBase::SlidingModeBase(double boundary) : boundary_(boundary) {
 double SlidingModeBase::switching(const Context& ctx, double s) const {
   if (ideal()) return ctx.xd()[0];
   return std::clamp(s / boundary_, -1.0, 1.0);
+}
+
+double SlidingModeBase::switching_slope(double s) const {
+  if (ideal()) return 0.0;  // the mode
+  const double r = s / boundary_;
+  return r < -1.0 || 1.0 < r ? 0.0 : 1.0 / boundary_;  // std::clamp's branches
 }
 
 void SlidingModeBase::init_switching(EventContext& ctx, double s) const {
@@ -84,6 +92,56 @@ SlidingModeController::SlidingModeController(const Params& p)
   add_output("e", 1, Feedthrough::inputs({kYRef, kY}));
   add_output("e_dot", 1, Feedthrough::inputs({kY, kYDot, kYRefDot}));
   add_states({0.0});  // z of the derivative filter; set to y(t0) in initialize()
+  const int all[] = {kYRef, kY, kYDot, kYRefDot, kYRefDDot};
+  declare_partial(Of::output(kU), Wrt::state(0));
+  for (int q : all) declare_partial(Of::output(kU), Wrt::input(q));
+  declare_partial(Of::output(kS), Wrt::state(0));
+  for (int q : {kYRef, kY, kYDot, kYRefDot}) declare_partial(Of::output(kS), Wrt::input(q));
+  for (int q : {kYRef, kY}) declare_partial(Of::output(kE), Wrt::input(q));
+  declare_partial(Of::output(kEDot), Wrt::state(0));
+  for (int q : {kY, kYDot, kYRefDot}) declare_partial(Of::output(kEDot), Wrt::input(q));
+  declare_partial(Of::derivative(0), Wrt::state(0));
+  declare_partial(Of::derivative(0), Wrt::input(kY));
+  provide_partials();
+  pattern_ = jacobian_pattern();
+}
+
+void SlidingModeController::calc_partials(const Context& ctx, double* values) const {
+  // Local columns: z, then the inputs y_ref, y, y_dot, yref_dot, yref_ddot.
+  constexpr int kZ = 0, kIn = 1;
+  const bool filtered = !ctx.connected(kYDot);
+  double dydot[6] = {}, de[6] = {}, dedot[6] = {}, ds[6] = {}, du[6] = {};
+  if (filtered) {
+    dydot[kZ] = -1.0 / p_.tau;
+    dydot[kIn + kY] = 1.0 / p_.tau;
+  } else {
+    dydot[kIn + kYDot] = 1.0;
+  }
+  de[kIn + kYRef] = 1.0;
+  de[kIn + kY] = -1.0;
+  const Errors r = errors(ctx);
+  const double sw = p_.rho * switching_slope(r.s);
+  const double w2 = p_.w_n * p_.w_n;
+  for (int c = 0; c < 6; ++c) {
+    dedot[c] = (c == kIn + kYRefDot ? 1.0 : 0.0) - dydot[c];
+    ds[c] = dedot[c] + p_.lambda * de[c];
+    du[c] = -k_edot_ * dedot[c] - de[c] + sw * ds[c];
+  }
+  du[kIn + kYRefDDot] += 1.0 / w2;
+  du[kIn + kYRefDot] += 2.0 * p_.zeta / p_.w_n;
+  du[kIn + kYRef] += 1.0;
+  support::LocalJacobian J = {};  // rows dz, u, S, e, e_dot
+  for (int c = 0; c < 6; ++c) {
+    J[1 + kU][c] = du[c];
+    J[1 + kS][c] = ds[c];
+    J[1 + kE][c] = de[c];
+    J[1 + kEDot][c] = dedot[c];
+  }
+  if (filtered) {
+    J[0][kZ] = -1.0 / p_.tau;
+    J[0][kIn + kY] = 1.0 / p_.tau;
+  }
+  support::scatter(J, pattern_, 1, values);
 }
 
 SlidingModeController::Errors SlidingModeController::errors(const Context& ctx) const {

@@ -1,5 +1,7 @@
 #include "blocksim/blocks/state_space.hpp"
 
+#include <algorithm>
+
 namespace blocksim {
 
 const ParamTable<StateSpace::Params>& StateSpace::param_table() {
@@ -28,6 +30,15 @@ StateSpace::StateSpace(const Params& p) {
   add_output("y", sys_.outputs(),
              sys_.has_feedthrough() ? Feedthrough::all() : Feedthrough::none());
   add_states(x0);
+  sys_.for_each_nonzero(0, [&](Of of, Wrt wrt, double v) {
+    declare_partial(of, wrt);
+    partials_.push_back(v);
+  });
+  provide_partials();
+}
+
+void StateSpace::calc_partials(const Context&, double* values) const {
+  std::copy(partials_.begin(), partials_.end(), values);
 }
 
 void StateSpace::calc_output(const Context& ctx, int, double* y) const {

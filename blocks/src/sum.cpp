@@ -22,6 +22,14 @@ Sum::Sum(const Params& p) : width_(p.width) {
   if (signs_.size() > 64) throw ParamError("signs", "at most 64 inputs");
   for (std::size_t i = 0; i < signs_.size(); ++i) add_input("u" + std::to_string(i + 1), width_);
   add_output("y", width_);
+  for (std::size_t i = 0; i < signs_.size(); ++i)
+    declare_diagonal(Of::output(0), Wrt::input(static_cast<int>(i)), width_);
+  provide_partials();
+}
+
+void Sum::calc_partials(const Context&, double* values) const {
+  for (std::size_t i = 0; i < signs_.size(); ++i)
+    for (int k = 0; k < width_; ++k) *values++ = signs_[i];
 }
 
 void Sum::calc_output(const Context& ctx, int, double* y) const {

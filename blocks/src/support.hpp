@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "blocksim/block.hpp"
 #include "blocksim/errors.hpp"
 
 namespace blocksim::support {
@@ -87,6 +88,21 @@ inline std::vector<int> parse_widths(const std::vector<double>& widths) {
     throw ParamError("widths", "the total width must be at most 1e+06, got " +
                                    std::to_string(static_cast<long long>(sum)));
   return out;
+}
+
+// Partials of a block with scalar ports only, as a small dense local Jacobian: row r is
+// derivative r (r < nx) or output r - nx, column c is state c (c < nx) or input c - nx. The
+// block fills J (zeros elsewhere) and scatter() writes the declared entries' values from it.
+inline constexpr int kLocalMax = 8;
+using LocalJacobian = double[kLocalMax][kLocalMax];
+inline void scatter(const LocalJacobian& J, const std::vector<Partial>& pattern, int nx,
+                    double* values) {
+  for (std::size_t e = 0; e < pattern.size(); ++e) {
+    const Partial& p = pattern[e];
+    const int r = p.of_port < 0 ? p.of_index : nx + p.of_port;
+    const int c = p.wrt_port < 0 ? p.wrt_index : nx + p.wrt_port;
+    values[e] = J[r][c];
+  }
 }
 
 }  // namespace blocksim::support

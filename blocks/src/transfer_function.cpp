@@ -1,5 +1,6 @@
 #include "blocksim/blocks/transfer_function.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace blocksim {
@@ -62,6 +63,21 @@ TransferFunction::TransferFunction(const Params& p)
     add_output("dy", 1, cb_ != 0.0 ? Feedthrough::all() : Feedthrough::none());
   }
   add_states(std::vector<double>(sys_.states(), 0.0));
+  auto declare = [&](Of of, Wrt wrt, double v) {
+    declare_partial(of, wrt);
+    partials_.push_back(v);
+  };
+  sys_.for_each_nonzero(0, declare);
+  if (p.output_derivative) {  // dy = C A x + C B u
+    for (int j = 0; j < sys_.states(); ++j)
+      if (ca_(j) != 0.0) declare(Of::output(1), Wrt::state(j), ca_(j));
+    if (cb_ != 0.0) declare(Of::output(1), Wrt::input(0), cb_);
+  }
+  provide_partials();
+}
+
+void TransferFunction::calc_partials(const Context&, double* values) const {
+  std::copy(partials_.begin(), partials_.end(), values);
 }
 
 void TransferFunction::calc_output(const Context& ctx, int port, double* y) const {

@@ -37,6 +37,13 @@ TransportDelay::TransportDelay(const Params& p) : p_(p), cubic_(p.interpolation 
     request_step_hook();
     limit_step(p.delay);
   }
+  // delay = 0: y = u; otherwise y reads only the recorded history (no current input or state).
+  if (p.delay == 0) declare_diagonal(Of::output(0), Wrt::input(0), p.width);
+  provide_partials();
+}
+
+void TransportDelay::calc_partials(const Context&, double* values) const {
+  if (p_.delay == 0) std::fill(values, values + p_.width, 1.0);
 }
 
 std::unique_ptr<Work> TransportDelay::make_work() const {

@@ -16,6 +16,7 @@ ZeroOrderHold::ZeroOrderHold(const Params& p) : width_(p.width) {
   add_output("y", width_, Feedthrough::none());
   add_discrete_states(std::vector<double>(width_, p.initial));
   add_sample_time(p.sample_time, p.offset);
+  provide_partials();  // the output is a discrete state: no continuous dependence
 }
 
 void ZeroOrderHold::calc_output(const Context& ctx, int, double* y) const {

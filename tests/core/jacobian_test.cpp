@@ -16,39 +16,6 @@
 
 using namespace blocksim;
 
-namespace {
-
-// |assembled - central| <= tol * (1 + the row's largest entry), and the central differences are
-// (to the same tolerance) zero outside the pattern.
-void expect_matches(const JacobianAt& J, double tol, const std::string& where) {
-  const int n = J.n;
-  int reported = 0;
-  for (int i = 0; i < n; ++i) {
-    double scale = 1.0;
-    for (int j = 0; j < n; ++j) scale = std::max(scale, std::fabs(J.central[i * n + j]));
-    for (int j = 0; j < n && reported < 5; ++j) {
-      const double a = J.assembled[i * n + j], c = J.central[i * n + j];
-      const bool ok = std::fabs(a - c) <= tol * scale;
-      const bool inside = J.structural[i * n + j] || std::fabs(c) <= tol * scale;
-      if (!ok || !inside) ++reported;
-      EXPECT_TRUE(ok) << where << ": d(dx" << i << ")/dx" << j << " assembled " << a << ", central "
-                      << c << " (row scale " << scale << ")";
-      EXPECT_TRUE(inside) << where << ": d(dx" << i << ")/dx" << j << " = " << c
-                          << " is outside the composed pattern";
-    }
-  }
-}
-
-SimOptions until(const SimOptions& base, double t) {
-  SimOptions o = base;
-  o.t_end = t;
-  o.output_step = 0;
-  o.output_times = {o.t_start, t};
-  return o;
-}
-
-}  // namespace
-
 TEST(Jacobian, AssembledMatchesCentralDifferencesOnEveryShippedDiagram) {
   const auto files = shipped_diagrams();
   ASSERT_GE(files.size(), 10u);
@@ -60,10 +27,11 @@ TEST(Jacobian, AssembledMatchesCentralDifferencesOnEveryShippedDiagram) {
     // Not at the start: E4's pressure map starts on its clamp's kink, where no derivative exists.
     for (double frac : {0.13, 0.37, 1.0}) {
       const double t = t0 + frac * (t1 - t0);
-      const JacobianAt J = jacobian_at(m, until(f.options, t));
+      const JacobianAt J = jacobian_at(m, run_until(f.options, t));
       std::ostringstream where;
       where << path << " at t = " << t;
       expect_matches(J, 1e-5, where.str());
+      EXPECT_EQ(J.numeric_blocks, 0) << where.str() << ": every built-in block gives its partials";
     }
   }
 }
@@ -172,7 +140,7 @@ TEST(Jacobian, AssembledMatchesCentralDifferencesOnRandomDiagrams) {
     for (double t : {0.05, 0.4}) {
       JacobianAt J;
       try {
-        J = jacobian_at(m, until(o, t));
+        J = jacobian_at(m, run_until(o, t));
       } catch (const SolverError&) {
         continue;  // a random loop may blow up; the point is the Jacobian where it does not
       }
@@ -197,7 +165,7 @@ TEST(Jacobian, ColouringOfAChainNeedsTwoDirectionsAndLoopsSideBySideTheirSize) {
     prev = name + ".y";
   }
   SimOptions o;
-  const JacobianAt J = jacobian_at(Model(chain), until(o, 0.5));
+  const JacobianAt J = jacobian_at(Model(chain), run_until(o, 0.5));
   EXPECT_EQ(J.colours, 2);
   int nnz = 0;
   for (char c : J.structural) nnz += c;

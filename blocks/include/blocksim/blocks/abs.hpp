@@ -6,6 +6,8 @@
 // (g = u) switches it. The modes are PiecewiseBlock's (one switching point lo = hi = 0, ties keep
 // the mode, initially +1, so mode 0 never occurs); see blocksim/blocks/piecewise_block.hpp.
 //
+// Partials (by the mode): dy/du = mode (+1 or -1).
+//
 // | ports   | inputs: u (width); outputs: y (width)                      |
 // | params  | width = 1                                                   |
 // | states  | discrete: mode per element (+1 for u >= 0, -1 for u < 0)    |
@@ -26,6 +28,7 @@ class Abs : public PiecewiseBlock {
   static const ParamTable<Params>& param_table();
   explicit Abs(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
 };
 
 }  // namespace blocksim

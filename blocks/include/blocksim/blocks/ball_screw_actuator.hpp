@@ -15,6 +15,10 @@
 // evaluated from the present V, not from a mode, so that a voltage that jumps past the limit at
 // an event (a PID's proportional kick at a reference step) is saturated at once.
 //
+// Partials: dT_m/dV = K_a K_i inside [-v_max, v_max], 0 outside; dx'/dw = K_m;
+// dw'/dw = -B_m / J_m, dw'/dV = (dT_m/dV) / J_m, dw'/dload = -1 / J_m; position: d/dx = 1,
+// velocity: d/dw = K_m.
+//
 // | ports   | inputs: V, load (optional); outputs: position x, velocity x', torque T_m (from V) |
 // | params  | k_a = 2 A/V, k_i = 440, k_m = 0.1815, b_m = 33, j_m = 0.3228 (Table II);          |
 // |         | x0 = 0, w0 = 0; v_max = inf (V)                                                   |
@@ -47,13 +51,15 @@ class BallScrewActuator : public Block {
   static const ParamTable<Params>& param_table();
   explicit BallScrewActuator(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void calc_derivatives(const Context& ctx, double* dx) const override;
   void calc_zero_crossings(const Context& ctx, double* g) const override;
 
  private:
   double torque(const Context& ctx) const;
   Params p_;
-  double k_torque_;  // K_a K_i
+  double k_torque_;               // K_a K_i
+  std::vector<Partial> pattern_;  // the declared entries, for support::scatter
 };
 
 }  // namespace blocksim

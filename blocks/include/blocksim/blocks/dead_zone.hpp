@@ -9,6 +9,8 @@
 // ("end (rising)": u went above end). The modes are PiecewiseBlock's (lo = start, hi = end, ties
 // keep the mode); see blocksim/blocks/piecewise_block.hpp.
 //
+// Partials (by the mode): dy/du = 1 in modes +-1, 0 in mode 0.
+//
 // | ports   | inputs: u (width); outputs: y (width)                               |
 // | params  | start = -0.5, end = 0.5 (start <= end); width = 1                     |
 // | states  | discrete: mode per element (-1 below, 0 inside, +1 above)             |
@@ -32,6 +34,7 @@ class DeadZone : public PiecewiseBlock {
   static const ParamTable<Params>& param_table();
   explicit DeadZone(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
 };
 
 }  // namespace blocksim

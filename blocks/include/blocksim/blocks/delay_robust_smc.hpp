@@ -24,6 +24,11 @@
 // Switching as in SlidingModeController: sat with zero crossings at S = +-boundary, or for
 // boundary = 0 the ideal sign as a mode switched at S = 0 (the chattering guard then stops it).
 //
+// Partials: de = (1, -1) over (y_ref, y_pred); de' = (1, -1) over (yref_dot, yd_pred);
+// dS = de' + lambda de; du_eq = (dy_ref'' - df_hat + lambda de') / w^2; drho = dF / w_n1^2 +
+// (w^2 / w_n1^2 - 1) sign(u_eq) du_eq with d|a| = sign(a) da; du = du_eq + sat drho
+// + rho sat' dS, sat' = 1 / boundary inside the layer, 0 outside it and for the ideal sign.
+//
 // | ports   | inputs: y_ref, y_pred, yd_pred, yref_dot (optional), yref_ddot (optional)     |
 // |         | outputs: u, S (from y_ref, y_pred, yd_pred, yref_dot), e (y_ref, y_pred), rho |
 // | params  | w_n1, w_n2 [rad/s], zeta_1, zeta_2, lambda [1/s]: required;                   |
@@ -55,6 +60,7 @@ class DelayRobustSMC : public SlidingModeBase {
   static const ParamTable<Params>& param_table();
   explicit DelayRobustSMC(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void initialize(EventContext& ctx) const override;
 
   double nominal_w_n() const { return w_hat_; }

@@ -1,5 +1,7 @@
 // Demux: splits one wide signal into parts, [y1; y2; ...; yn] = u.
 //
+// Partials: dy_i/du = 1 on the part of u that y_i holds.
+//
 // | ports   | inputs: u (sum of widths); outputs: y1..yn (widths[i])   |
 // | params  | widths: vector of whole numbers >= 1 = [1, 1]             |
 // | states  | none                                                      |
@@ -22,6 +24,7 @@ class Demux : public Block {
   static const ParamTable<Params>& param_table();
   explicit Demux(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
 
  private:
   std::vector<int> widths_;

@@ -6,6 +6,8 @@
 // y(t0) = 0, and y = 0 throughout for a constant input. Smaller tau is closer to du/dt and
 // stiffer.
 //
+// Partials: dy/du = d(dx/dt)/du = 1 / tau,  dy/dx = d(dx/dt)/dx = -1 / tau (diagonals).
+//
 // | ports   | inputs: u (width); outputs: y (width, feedthrough from u)  |
 // | params  | tau [s] = 0.01 (> 0); width = 1                             |
 // | states  | continuous: x (width), the lagged input                     |
@@ -27,6 +29,7 @@ class Derivative : public Block {
   static const ParamTable<Params>& param_table();
   explicit Derivative(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void calc_derivatives(const Context& ctx, double* dx) const override;
   void initialize(EventContext& ctx) const override;
 

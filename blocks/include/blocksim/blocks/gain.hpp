@@ -1,5 +1,8 @@
 // Gain: y = k u (scalar k, element-wise over `width`) or y = K u (matrix K, width = columns).
 //
+// Partials: dy_i/du_i = k (scalar k: the diagonal); dy_i/du_j = K_ij (matrix K: only its
+// nonzero entries are declared).
+//
 // | ports   | inputs: u (width or cols(K)); outputs: y (width or rows(K)) |
 // | params  | k: matrix, default [[1]]; width: integer = 1 (scalar k only) |
 // | states  | none                                                         |
@@ -23,6 +26,7 @@ class Gain : public Block {
   static const ParamTable<Params>& param_table();
   explicit Gain(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
 
  private:
   Eigen::MatrixXd k_;

@@ -3,6 +3,8 @@
 //
 //   g = u - level;   on each crossing in `direction`: count += 1, t_last = t
 //
+// Partials: none (the outputs are discrete states): an empty pattern.
+//
 // | ports   | inputs: u; outputs: count, t_last (no feedthrough)                        |
 // | params  | level = 0; direction: "rising" / "falling" / "either" = "either"          |
 // | states  | discrete: count, t_last (NaN-free: 0 until the first crossing)            |

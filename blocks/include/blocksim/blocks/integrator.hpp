@@ -15,6 +15,9 @@
 // continuously and by a refresh at the event when r jumps (a Step or Pulse). y does not feed
 // through from `reset`: the new state shows from the reset instant on.
 //
+// Partials: dy/dx = 1; d(dx/dt)/du = 1 while free, 0 while held at a limit (the mode);
+// none from `reset` (its edges are events).
+//
 // | ports   | inputs: u (width), reset (1; only when reset != "none");                  |
 // |         | outputs: y (width, no feedthrough)                                         |
 // | params  | x0: vector = [0] (its length sets the width); lower = -inf, upper = inf     |
@@ -45,6 +48,7 @@ class Integrator : public Block {
   static const ParamTable<Params>& param_table();
   explicit Integrator(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void calc_derivatives(const Context& ctx, double* dx) const override;
   void calc_zero_crossings(const Context& ctx, double* g) const override;
   void on_zero_crossing(int index, bool rising, EventContext& ctx) const override;

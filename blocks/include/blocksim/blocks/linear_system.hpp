@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "blocksim/block.hpp"
+
 namespace blocksim {
 
 struct LinearSystem {
@@ -18,6 +20,24 @@ struct LinearSystem {
 
   void output(const double* x, const double* u, double* y) const;
   void derivatives(const double* x, const double* u, double* dx) const;
+  // Calls f(of, wrt, value) for every nonzero entry of A (d(dx_i/dt)/dx_j), B (d(dx_i/dt)/du_j),
+  // C (dy_i/dx_j) and D (dy_i/du_j), in this order, y being output `port`: the structure of the
+  // block's Jacobian and, in the same order, its (constant) partials.
+  template <class F>
+  void for_each_nonzero(int port, F&& f) const {
+    for (int i = 0; i < states(); ++i)
+      for (int j = 0; j < states(); ++j)
+        if (A(i, j) != 0.0) f(Of::derivative(i), Wrt::state(j), A(i, j));
+    for (int i = 0; i < states(); ++i)
+      for (int j = 0; j < inputs(); ++j)
+        if (B(i, j) != 0.0) f(Of::derivative(i), Wrt::input(0, j), B(i, j));
+    for (int i = 0; i < outputs(); ++i)
+      for (int j = 0; j < states(); ++j)
+        if (C(i, j) != 0.0) f(Of::output(port, i), Wrt::state(j), C(i, j));
+    for (int i = 0; i < outputs(); ++i)
+      for (int j = 0; j < inputs(); ++j)
+        if (D(i, j) != 0.0) f(Of::output(port, i), Wrt::input(0, j), D(i, j));
+  }
 
   // Throws ParamError naming the offending matrix when the shapes do not agree.
   void check_shapes() const;

@@ -1,5 +1,7 @@
 // Mux: concatenates signals into one wide signal, y = [u1; u2; ...; un].
 //
+// Partials: dy/du_i = 1 on the block of y that holds u_i.
+//
 // | ports   | inputs: u1..un (widths[i]); outputs: y (sum of widths)   |
 // | params  | widths: vector of whole numbers >= 1 = [1, 1]             |
 // | states  | none                                                      |
@@ -22,6 +24,7 @@ class Mux : public Block {
   static const ParamTable<Params>& param_table();
   explicit Mux(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
 
  private:
   std::vector<int> widths_;

@@ -10,6 +10,11 @@
 // With an exact model, y(t) = y_m(t - delay) and the prediction is exact. The model's history
 // is a DelayLine with exact slopes (cubic Hermite), pruned to the last `delay` seconds.
 //
+// Partials: d(y_m')/dt: -wn^2 (y_m), -2 zeta wn (y_m'), k wn^2 (u); dy_pred/dy = 1;
+// dy_pred/dy_m = 1 for delay > 0 (0 for delay = 0: the delayed model is y_m itself);
+// yd_pred: d/dy_dot = 1 and d/dy_m' = 1 (delay > 0) or 0 (delay = 0) with y_dot connected,
+// d/dy_m' = 1 without.
+//
 // | ports   | inputs: y, u, y_dot (optional); outputs: y_pred, yd_pred                |
 // | params  | wn > 0 [rad/s], zeta >= 0, k = 1, delay >= 0 [s]                         |
 // | states  | continuous: y_m, y_m' (the delay-free model)                            |
@@ -35,6 +40,7 @@ class OutputPredictor : public Block {
   explicit OutputPredictor(const Params& p);
 
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void calc_derivatives(const Context& ctx, double* dx) const override;
   void on_step_accepted(const Context& ctx, Work& work) const override;
   std::unique_ptr<Work> make_work() const override;
@@ -43,6 +49,7 @@ class OutputPredictor : public Block {
   // The model's y_m and y_m' at time t - delay.
   void delayed_model(const Context& ctx, double* m) const;
   Params p_;
+  std::vector<Partial> pattern_;  // the declared entries, for support::scatter
 };
 
 }  // namespace blocksim

@@ -17,6 +17,11 @@
 // N = 1 / tf when the filter time constant tf > 0 is given. Zero crossings at v = u_min, u_max
 // (none with clamping, whose integrator may slide along a limit).
 //
+// Partials (continuous form): with de/dr, de_p/dr, de_d/dr = 1, b, c and -1 for y (1 each for
+// input e), dv = kp de_p + dx_i + kd N (de_d - dx_f); du = dv inside [u_min, u_max], 0 outside;
+// dx_f' = N (de_d - dx_f); dx_i' = ki de (none), ki de + kb (du - dv) (back_calculation),
+// clamping: the branch min/max takes (ki de, -kt dv or 0). Discrete form: none (u is held).
+//
 // | ports   | inputs: r, y (or e when input = "error"); outputs: u                        |
 // | params  | kp = 1, ki = 0, kd = 0, n = 100, tf = 0, b = 1, c = 1, u_min/u_max = -+inf,  |
 // |         | anti_windup = none/clamping/back_calculation, kb = 1, kt = 1e4, i0 = 0,    |
@@ -53,6 +58,7 @@ class Pid : public Block {
   explicit Pid(const Params& p);
 
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void calc_derivatives(const Context& ctx, double* dx) const override;
   void calc_zero_crossings(const Context& ctx, double* g) const override;
   void on_sample_hit(int sample, EventContext& ctx) const override;
@@ -72,6 +78,7 @@ class Pid : public Block {
   double n_;
   Windup windup_;
   bool error_input_, discrete_, has_d_, limited_;
+  std::vector<Partial> pattern_;  // the declared entries, for support::scatter
 };
 
 }  // namespace blocksim

@@ -10,6 +10,9 @@
 // current mode) and the corner is located to tolerance. The mode is set from the input at the
 // start. With lower = -inf (the default) there is neither mode nor zero crossing.
 //
+// Partials (free; all 0 while clamped, by the mode): dy/dx = p'(x), dslope/dx = p''(x),
+// drate/dx = p''(x) x_dot, drate/dx_dot = p'(x) (0 when x_dot is not connected).
+//
 // | ports   | inputs: x, x_dot (optional); outputs: y, slope (from x), rate (from x, x_dot) |
 // | params  | coeffs = [1, 0] (y = x), descending powers; lower = -inf                      |
 // | states  | discrete: clamped (0/1), only when lower is finite                            |
@@ -35,6 +38,7 @@ class ClampedPolynomial : public Block {
   static void evaluate(const std::vector<double>& coeffs, double x, double* p, double* dp);
 
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void calc_zero_crossings(const Context& ctx, double* g) const override;
   void on_zero_crossing(int index, bool rising, EventContext& ctx) const override;
   void initialize(EventContext& ctx) const override;

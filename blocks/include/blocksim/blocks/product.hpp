@@ -5,6 +5,9 @@
 // e.g. ops = "**/" gives y = u1 u2 / u3, and ops = "/" gives y = 1 / u1. Division by an exact
 // zero gives inf (or NaN for 0 / 0); the engine's NaN/Inf check stops the run naming this block.
 //
+// Partials (element-wise): dy/du_i = the product of the other factors, times -1 / u_i^2 for
+// a '/' input (computed as a product, never dividing by u_i for a '*' input).
+//
 // | ports   | inputs: u1..un (width); outputs: y (width)                        |
 // | params  | ops: string = "**" ('*' or '/' per input, '|' as spacer);          |
 // |         | width: integer = 1                                                  |
@@ -30,6 +33,7 @@ class Product : public Block {
   static const ParamTable<Params>& param_table();
   explicit Product(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
 
  private:
   std::vector<char> divide_;  // per input: 1 divides, 0 multiplies

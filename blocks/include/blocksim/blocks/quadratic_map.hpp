@@ -9,6 +9,9 @@
 // x = 1.8697); lower = 0 clamps the pressure at zero there. The clamp is a mode switched by a
 // zero crossing at a x^2 + b x + c = lower; this is Polynomial with coeffs = [a, b, c] (same code).
 //
+// Partials (free; all 0 while clamped, by the mode): dy/dx = 2 a x + b, dslope/dx = 2 a,
+// drate/dx = 2 a x_dot, drate/dx_dot = 2 a x + b.
+//
 // | ports   | inputs: x, x_dot (optional); outputs: y, slope (from x), rate (from x, x_dot) |
 // | params  | a = 1.374, b = -5.138, c = 2.778 (eq. 24); lower = -inf                       |
 // | states  | discrete: clamped (0/1), only when lower is finite                            |

@@ -2,6 +2,8 @@
 // ports, e.g. SimOptions::log = {"rec.y"} or {"rec"}), to record a signal under a name of your
 // choice or to mark the signals of interest in a large diagram.
 //
+// Partials: dy/du = 1 (the diagonal).
+//
 // | ports   | inputs: u (width); outputs: y (width) = u   |
 // | params  | width = 1                                    |
 // | states  | none                                         |
@@ -22,6 +24,7 @@ class Recorder : public Block {
   static const ParamTable<Params>& param_table();
   explicit Recorder(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
 
  private:
   int width_;

@@ -9,6 +9,8 @@
 // crossings, the initial mode and the refresh after a jump are PiecewiseBlock's (lo = lower,
 // hi = upper, ties keep the mode); see blocksim/blocks/piecewise_block.hpp.
 //
+// Partials (by the mode, not the signal): dy/du = 1 in mode 0, 0 in modes +-1.
+//
 // | ports   | inputs: u (width); outputs: y (width)                                |
 // | params  | lower = -1, upper = 1 (+-inf allowed, lower < upper); width = 1        |
 // | states  | discrete: mode per element (-1 lower, 0 linear, +1 upper)             |
@@ -31,6 +33,7 @@ class Saturation : public PiecewiseBlock {
   static const ParamTable<Params>& param_table();
   explicit Saturation(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
 };
 
 }  // namespace blocksim

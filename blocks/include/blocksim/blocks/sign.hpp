@@ -7,6 +7,8 @@
 // The modes are PiecewiseBlock's (lo = hi = 0, Ties::Middle: u = 0 is mode 0 of its own); see
 // blocksim/blocks/piecewise_block.hpp.
 //
+// Partials: none (y is the mode; dy/du = 0 wherever it is differentiable): an empty pattern.
+//
 // | ports   | inputs: u (width); outputs: y (width)            |
 // | params  | width = 1                                         |
 // | states  | discrete: mode per element = the output (-1/0/+1) |

@@ -28,6 +28,11 @@
 // Sliding on S = 0 then makes the engine's chattering guard stop the run with a SolverError
 // instead of switching forever.
 //
+// Partials: y' = y_dot (connected) or (y - z) / tau (dy' = (dy - dz) / tau); de = dy_ref - dy;
+// de' = dyref_dot - dy'; dS = de' + lambda de; du = dphi_ref - ((2 zeta w_n - lambda) / w_n^2) de'
+// - de + rho sat' dS (sat' = 1 / boundary inside |S| <= boundary, else 0; 0 for the ideal sign);
+// dz' = (dy - dz) / tau with y_dot unconnected, 0 with it.
+//
 // | ports   | inputs: y_ref, y, y_dot (optional), yref_dot (optional), yref_ddot (optional) |
 // |         | outputs: u (from all inputs), S (y_ref, y, y_dot, yref_dot), e (y_ref, y),    |
 // |         | e_dot (y, y_dot, yref_dot)                                                    |
@@ -63,6 +68,9 @@ class SlidingModeBase : public Block {
   // Sets the mode from S at the start (call from initialize()).
   void init_switching(EventContext& ctx, double s) const;
   bool ideal() const { return boundary_ == 0.0; }
+  // d switching / dS: 1 / boundary inside the layer, 0 outside it and for the ideal sign.
+  double switching_slope(double s) const;
+  std::vector<Partial> pattern_;  // the declared entries, for support::scatter
 
  private:
   double boundary_;
@@ -87,6 +95,7 @@ class SlidingModeController : public SlidingModeBase {
   static const ParamTable<Params>& param_table();
   explicit SlidingModeController(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void calc_derivatives(const Context& ctx, double* dx) const override;
   void initialize(EventContext& ctx) const override;
 

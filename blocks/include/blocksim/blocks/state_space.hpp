@@ -2,6 +2,8 @@
 //
 // y feeds through from u only when D has a nonzero entry.
 //
+// Partials: the structurally nonzero entries of A, B, C, D (only they are declared).
+//
 // | ports   | inputs: u (cols(B)); outputs: y (rows(C))                        |
 // | params  | A (n x n), B (n x m), C (p x n), D (p x m), x0 (n, default zeros)   |
 // | states  | continuous: x (n)                                                 |
@@ -30,10 +32,12 @@ class StateSpace : public Block {
   static const ParamTable<Params>& param_table();
   explicit StateSpace(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void calc_derivatives(const Context& ctx, double* dx) const override;
 
  private:
   LinearSystem sys_;
+  std::vector<double> partials_;  // the values of the declared entries (constant)
 };
 
 }  // namespace blocksim

@@ -1,5 +1,7 @@
 // Sum: y = s_1 u1 + s_2 u2 + ... with signs s_i from `signs` ("+-+"; '|' is a spacer).
 //
+// Partials: dy/du_i = s_i (element-wise: the diagonal of each input).
+//
 // | ports   | inputs: u1..un (width); outputs: y (width)            |
 // | params  | signs: string = "++"; width: integer = 1              |
 // | states  | none                                                  |
@@ -24,6 +26,7 @@ class Sum : public Block {
   static const ParamTable<Params>& param_table();
   explicit Sum(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
 
  private:
   std::vector<double> signs_;

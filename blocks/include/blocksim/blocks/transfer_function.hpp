@@ -8,6 +8,9 @@
 // Optional output dy = dy/dt, exact where the relative degree n - m >= 1:
 //   dy = C (A x + B u)   (feeds through from u only when n - m = 1).
 //
+// Partials: the nonzero entries of the balanced realisation's A, B, C, D; for dy those of
+// C A and C B.
+//
 // | ports   | inputs: u; outputs: y, dy (when output_derivative)                 |
 // | params  | num = [1], den = [1, 1] (descending powers), output_derivative=false |
 // | states  | continuous: n (the degree of den), zero initial state              |
@@ -34,14 +37,16 @@ class TransferFunction : public Block {
   static const ParamTable<Params>& param_table();
   explicit TransferFunction(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   void calc_derivatives(const Context& ctx, double* dx) const override;
 
   const LinearSystem& realization() const { return sys_; }
 
  private:
   LinearSystem sys_;
-  Eigen::RowVectorXd ca_;  // C A, for dy
-  double cb_ = 0.0;        // C B
+  std::vector<double> partials_;  // the values of the declared entries (constant)
+  Eigen::RowVectorXd ca_;         // C A, for dy
+  double cb_ = 0.0;               // C B
 };
 
 // Controllable canonical realisation of num/den (normalised by den[0]); throws ParamError.

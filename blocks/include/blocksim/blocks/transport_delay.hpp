@@ -6,6 +6,9 @@
 // limited to the delay, so lookups never reach past the recorded history; the history is pruned
 // to the last `delay` seconds, so memory does not grow with the simulated time.
 //
+// Partials: delay = 0: dy/du = 1 (the diagonal); delay > 0: none (y reads only the recorded
+// history, never the present input).
+//
 // | ports   | inputs: u (width); outputs: y (width; feeds through only when delay = 0) |
 // | params  | delay >= 0 [s] = 1, initial = 0, width = 1, interpolation cubic/linear  |
 // | states  | none (history in per-run work)                                          |
@@ -32,6 +35,7 @@ class TransportDelay : public Block {
   explicit TransportDelay(const Params& p);
 
   void calc_output(const Context& ctx, int port, double* y) const override;
+  void calc_partials(const Context& ctx, double* values) const override;
   double next_time_event(const Context& ctx) const override;
   void on_time_event(EventContext& ctx) const override;
   void on_step_accepted(const Context& ctx, Work& work) const override;

@@ -9,6 +9,8 @@
 // the hits of an instant, see blocksim/simulator.hpp), so in a loop it sees the loop's response
 // to its new output.
 //
+// Partials: none (y is a discrete state): an empty pattern.
+//
 // | ports   | inputs: u (width); outputs: y (width, no feedthrough)                      |
 // | params  | sample_time [s] (> 0, required), offset [s] = 0 (>= 0), initial = 0; width = 1 |
 // | states  | discrete: output (width), stored input (width)                               |

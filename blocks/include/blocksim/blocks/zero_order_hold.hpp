@@ -8,6 +8,8 @@
 // engine orders the hits of an instant, see blocksim/simulator.hpp). A hold in a loop with no
 // other delay is an algebraic loop at the hits and stops the run; use a UnitDelay there.
 //
+// Partials: none (y is a discrete state): an empty pattern.
+//
 // | ports   | inputs: u (width); outputs: y (width, no feedthrough)                      |
 // | params  | sample_time [s] (> 0, required), offset [s] = 0 (>= 0), initial = 0; width = 1 |
 // | states  | discrete: held value (width)                                               |
