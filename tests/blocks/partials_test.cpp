@@ -119,8 +119,10 @@ TEST(Partials, SaturationDeadZoneAbsSignInsideAndOutside) {
                  "saturation");
   check_partials(loop_through("Saturation", {{"lower", -kInfinity}, {"upper", 1.0}}, 2.0),
                  {0.5, 2.5}, "one-sided saturation");
-  check_partials(loop_through("DeadZone", {{"start", -0.5}, {"end", 0.5}}, 2.0, 1.5), {0.5, 3.0},
-                 "dead zone");
+  check_partials(loop_through("DeadZone", {{"start", -0.5}, {"end", 0.5}}, 2.0, 1.5), {0.5},
+                 "dead zone above");
+  check_partials(loop_through("DeadZone", {{"start", -0.5}, {"end", 0.5}}, 0.2, 1.5), {0.3},
+                 "dead zone inside");
   check_partials(loop_through("Abs", {}, 1.0), {0.5, 2.0}, "abs");
   check_partials(loop_through("Abs", {}, -1.0, -0.5), {0.3}, "abs below 0");
   check_partials(loop_through("Sign", {}, 2.0, 0.3), {0.5, 1.5}, "sign");
