@@ -262,6 +262,33 @@ TEST(Partials, SlidingModeControllerFilteredAndWithMeasuredDerivative) {
   }
 }
 
+TEST(Partials, IdealSignSlidingModeControllersBeforeTheySlide) {
+  // boundary = 0: the switching term is the mode (+-1), so it adds nothing to the partials.
+  Diagram d;
+  d.add("Step", "r", {{"time", 0.0}, {"final", 1.0}});
+  d.add("SlidingModeController", "smc",
+        {{"w_n", 2.0}, {"zeta", 0.7}, {"lambda", 1.0}, {"boundary", 0.0}, {"tau", 0.05}});
+  d.add("DelayRobustSMC", "drs",
+        {{"w_n1", 1.5},
+         {"w_n2", 2.5},
+         {"zeta_1", 0.5},
+         {"zeta_2", 0.9},
+         {"lambda", 1.0},
+         {"eta", 0.1},
+         {"boundary", 0.0}});
+  d.add("TransferFunction", "plant",
+        {{"num", {4.0}}, {"den", {1.0, 2.8, 4.0}}, {"output_derivative", true}});
+  d.add("Integrator", "obs", {{"x0", {0.0}}});
+  d.connect("r.y", "smc.y_ref");
+  d.connect("plant.y", "smc.y");
+  d.connect("smc.u", "plant.u");
+  d.connect("r.y", "drs.y_ref");
+  d.connect("plant.y", "drs.y_pred");
+  d.connect("plant.dy", "drs.yd_pred");
+  d.connect("drs.u", "obs.u");
+  check_partials(d, {0.05}, "ideal-sign SMCs");
+}
+
 TEST(Partials, DelayRobustSmcWithOutputPredictorAndTransportDelay) {
   for (double delay : {0.0, 0.1}) {
     Diagram d;
