@@ -159,11 +159,11 @@ void Pid::calc_partials(const Context& ctx, double* values) const {
   const double d = has_d_ ? p_.kd * n_ * (er.ed - x[1]) : 0.0;
   const double v = p_.kp * er.ep + x[0] + d;
   const int ncol = nx + nu;
-  double dvu[4] = {1.0, has_d_ ? -p_.kd * n_ : 0.0, 0.0, 0.0};  // dv by local column
-  for (int q = 0; q < nu; ++q) dvu[nx + q] = p_.kp * dep[q] + (has_d_ ? p_.kd * n_ * ded[q] : 0.0);
+  double dv[4] = {1.0, has_d_ ? -p_.kd * n_ : 0.0, 0.0, 0.0};  // dv by local column
+  for (int q = 0; q < nu; ++q) dv[nx + q] = p_.kp * dep[q] + (has_d_ ? p_.kd * n_ * ded[q] : 0.0);
   support::LocalJacobian J = {};
   const double sat_slope = v < p_.u_min || v > p_.u_max ? 0.0 : 1.0;
-  for (int c = 0; c < ncol; ++c) J[nx][c] = sat_slope * dvu[c];
+  for (int c = 0; c < ncol; ++c) J[nx][c] = sat_slope * dv[c];
   // dx_i: rate = ki e
   double drate[4] = {0.0, 0.0, 0.0, 0.0};
   for (int q = 0; q < nu; ++q) drate[nx + q] = p_.ki * de[q];
@@ -176,16 +176,16 @@ void Pid::calc_partials(const Context& ctx, double* values) const {
       case Windup::Clamping:
         if (rate > 0) {
           const double lim = p_.kt * (p_.u_max - v);
-          g = rate <= std::max(0.0, lim) ? drate[c] : (lim > 0.0 ? -p_.kt * dvu[c] : 0.0);
+          g = rate <= std::max(0.0, lim) ? drate[c] : (lim > 0.0 ? -p_.kt * dv[c] : 0.0);
         } else if (rate < 0) {
           const double lim = p_.kt * (p_.u_min - v);
-          g = rate >= std::min(0.0, lim) ? drate[c] : (lim < 0.0 ? -p_.kt * dvu[c] : 0.0);
+          g = rate >= std::min(0.0, lim) ? drate[c] : (lim < 0.0 ? -p_.kt * dv[c] : 0.0);
         } else {
           g = 0.0;
         }
         break;
       case Windup::BackCalculation:
-        g = drate[c] + p_.kb * (sat_slope - 1.0) * dvu[c];
+        g = drate[c] + p_.kb * (sat_slope - 1.0) * dv[c];
         break;
     }
     J[0][c] = g;
