@@ -131,8 +131,10 @@ int main(int argc, char** argv) {
       "  hand-written CVODE : median %9.1f us  (%ld steps, %ld RHS evaluations, %ld Jacobians: "
       "CVODE's difference quotients)\n",
       mh, h.steps, h.rhs_evals, h.jac_evals);
-  std::printf("  blocksim (compiled): median %9.1f us  (%ld steps, %ld RHS evaluations, %ld Jacobians: %s)\n",
-              me, r.stats.steps, r.stats.rhs_evals, r.stats.jac_evals, r.jacobian.c_str());
+  std::printf(
+      "  blocksim (compiled): median %9.1f us  (%ld steps, %ld RHS evaluations, %ld Jacobians: "
+      "%s)\n",
+      me, r.stats.steps, r.stats.rhs_evals, r.stats.jac_evals, r.jacobian.c_str());
   std::printf("  blocksim (build + compile + run): median %9.1f us\n", mc);
   std::printf("  ratio engine / hand-written: %.3f   (build+compile+run: %.3f)\n", me / mh,
               mc / mh);

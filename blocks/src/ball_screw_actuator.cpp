@@ -34,6 +34,7 @@ const ParamTable<BallScrewActuator::Params>& BallScrewActuator::param_table() {
 }
 
 BallScrewActuator::BallScrewActuator(const Params& p) : p_(p), k_torque_(p.k_a * p.k_i) {
+  declare_no_time_events();
   add_input("V");
   add_input("load", 1, true);
   add_output("position", 1, Feedthrough::none());

@@ -10,6 +10,7 @@ const ParamTable<Constant::Params>& Constant::param_table() {
 }
 
 Constant::Constant(const Params& p) : value_(p.value) {
+  declare_no_time_events();
   if (value_.empty()) throw ParamError("value", "must have at least one element");
   add_output("y", static_cast<int>(value_.size()), Feedthrough::none());
 }

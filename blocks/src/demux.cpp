@@ -14,6 +14,7 @@ const ParamTable<Demux::Params>& Demux::param_table() {
 }
 
 Demux::Demux(const Params& p) : widths_(support::parse_widths(p.widths)) {
+  declare_no_time_events();
   int width = 0;
   for (int w : widths_) {
     offsets_.push_back(width);

@@ -16,6 +16,7 @@ const ParamTable<Derivative::Params>& Derivative::param_table() {
 }
 
 Derivative::Derivative(const Params& p) : inv_tau_(1.0 / p.tau), width_(p.width) {
+  declare_no_time_events();
   if (!(p.tau > 0) || !std::isfinite(p.tau))
     throw ParamError("tau", "must be > 0, got " + format_number(p.tau));
   if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));

@@ -12,6 +12,7 @@ const ParamTable<Gain::Params>& Gain::param_table() {
 }
 
 Gain::Gain(const Params& p) : k_(p.k), scalar_(p.k.size() == 1), width_(p.width) {
+  declare_no_time_events();
   if (k_.size() == 0) throw ParamError("k", "must not be empty");
   if (scalar_) {
     add_input("u", width_);

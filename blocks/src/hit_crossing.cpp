@@ -18,6 +18,7 @@ const ParamTable<HitCrossing::Params>& HitCrossing::param_table() {
 }
 
 HitCrossing::HitCrossing(const Params& p) : level_(p.level) {
+  declare_no_time_events();
   add_input("u");
   add_output("count", 1, Feedthrough::none());
   add_output("t_last", 1, Feedthrough::none());

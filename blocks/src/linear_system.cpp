@@ -9,44 +9,61 @@ namespace blocksim {
 using Eigen::Map;
 using Eigen::VectorXd;
 
-// Small systems (every transfer function of ordinary order) by plain loops: Eigen's dynamic-size
-// matrix-vector product costs more in dispatch than the arithmetic (a chain of 10,000 first-order
-// lags spent a third of its right-hand side there).
-constexpr int kSmall = 16;
+void LinearSystem::finish() {
+  packed.clear();
+  const int n = states(), m = inputs(), p = outputs();
+  first_output = 0;
+  for (int i = 0; i < n + p; ++i) {
+    if (i == n) first_output = static_cast<int>(packed.size());
+    for (int j = 0; j < n + m; ++j) {
+      const double v =
+          i < n ? (j < n ? A(i, j) : B(i, j - n)) : (j < n ? C(i - n, j) : D(i - n, j - n));
+      if (v != 0.0) packed.push_back({i < n ? i : i - n, j, v});
+    }
+  }
+  n_states = n;
+  n_outputs = p;
+  n_entries = static_cast<int>(packed.size());
+  use_inline = n_entries <= kInline;
+  if (use_inline) std::copy(packed.begin(), packed.end(), inline_entries);
+  finished = true;
+}
+
+namespace {
+// out[row] = sum of value * z[col] over [first, last), z = (x, u); rows without entries are 0.
+void apply(const LinearSystem::Entry* first, const LinearSystem::Entry* last, int rows, int n,
+           const double* x, const double* u, double* out) {
+  for (int i = 0; i < rows; ++i) out[i] = 0.0;
+  for (const auto* e = first; e != last; ++e)
+    out[e->row] += e->value * (e->col < n ? x[e->col] : u[e->col - n]);
+}
+}  // namespace
 
 void LinearSystem::output(const double* x, const double* u, double* y) const {
-  const int n = states(), m = inputs(), p = outputs();
-  if (n <= kSmall && m <= kSmall) {
-    for (int i = 0; i < p; ++i) {
-      double s = 0.0;
-      for (int j = 0; j < n; ++j) s += C(i, j) * x[j];
-      for (int j = 0; j < m; ++j) s += D(i, j) * u[j];
-      y[i] = s;
-    }
+  if (finished) {
+    const Entry* e = entries();
+    apply(e + first_output, e + n_entries, n_outputs, n_states, x, u, y);
     return;
   }
-  Map<VectorXd> yv(y, p);
+  const int n = states();
+  Map<VectorXd> yv(y, outputs());
   if (n > 0)
     yv.noalias() = C * Map<const VectorXd>(x, n);
   else
     yv.setZero();
-  if (m > 0) yv.noalias() += D * Map<const VectorXd>(u, m);
+  yv.noalias() += D * Map<const VectorXd>(u, inputs());
 }
 
 void LinearSystem::derivatives(const double* x, const double* u, double* dx) const {
-  const int n = states(), m = inputs();
-  if (n <= kSmall && m <= kSmall) {
-    for (int i = 0; i < n; ++i) {
-      double s = 0.0;
-      for (int j = 0; j < n; ++j) s += A(i, j) * x[j];
-      for (int j = 0; j < m; ++j) s += B(i, j) * u[j];
-      dx[i] = s;
-    }
+  if (finished) {
+    const Entry* e = entries();
+    apply(e, e + first_output, n_states, n_states, x, u, dx);
     return;
   }
+  const int n = states();
   Map<VectorXd> d(dx, n);
   d.noalias() = A * Map<const VectorXd>(x, n);
-  if (m > 0) d.noalias() += B * Map<const VectorXd>(u, m);
+  d.noalias() += B * Map<const VectorXd>(u, inputs());
 }
 
 void LinearSystem::check_shapes() const {

@@ -14,6 +14,7 @@ const ParamTable<Mux::Params>& Mux::param_table() {
 }
 
 Mux::Mux(const Params& p) : widths_(support::parse_widths(p.widths)) {
+  declare_no_time_events();
   int width = 0;
   for (std::size_t i = 0; i < widths_.size(); ++i) {
     add_input("u" + std::to_string(i + 1), widths_[i]);

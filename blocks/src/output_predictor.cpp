@@ -27,6 +27,7 @@ const ParamTable<OutputPredictor::Params>& OutputPredictor::param_table() {
 }
 
 OutputPredictor::OutputPredictor(const Params& p) : p_(p) {
+  declare_no_time_events();
   add_input("y");
   add_input("u");
   add_input("y_dot", 1, true);

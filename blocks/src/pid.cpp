@@ -34,6 +34,7 @@ const ParamTable<Pid::Params>& Pid::param_table() {
 }
 
 Pid::Pid(const Params& p) : p_(p) {
+  declare_no_time_events();
   if (!(p.u_min < p.u_max))
     throw ParamError("u_max", "must be greater than u_min", "the output range is empty");
   n_ = p.tf > 0 ? 1.0 / p.tf : p.n;

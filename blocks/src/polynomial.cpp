@@ -20,6 +20,7 @@ void ClampedPolynomial::evaluate(const std::vector<double>& coeffs, double x, do
 ClampedPolynomial::ClampedPolynomial(std::vector<double> coeffs, double lower,
                                      const char* coeffs_param)
     : coeffs_(std::move(coeffs)), lower_(lower), clamp_(std::isfinite(lower)) {
+  declare_no_time_events();
   if (coeffs_.empty())
     throw ParamError(coeffs_param, "must have at least one coefficient",
                      "descending powers as in MATLAB polyval, e.g. [1, 0] for y = x");

@@ -11,6 +11,7 @@ const ParamTable<Product::Params>& Product::param_table() {
 }
 
 Product::Product(const Params& p) : width_(p.width) {
+  declare_no_time_events();
   for (char c : p.ops) {
     if (c == '|' || c == ' ') continue;
     if (c != '*' && c != '/')

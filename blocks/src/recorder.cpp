@@ -11,6 +11,7 @@ const ParamTable<Recorder::Params>& Recorder::param_table() {
 }
 
 Recorder::Recorder(const Params& p) : width_(p.width) {
+  declare_no_time_events();
   if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
   add_input("u", width_);
   add_output("y", width_);

@@ -13,7 +13,10 @@ const ParamTable<Sine::Params>& Sine::param_table() {
   return t;
 }
 
-Sine::Sine(const Params& p) : p_(p) { add_output("y", 1, Feedthrough::none()); }
+Sine::Sine(const Params& p) : p_(p) {
+  declare_no_time_events();
+  add_output("y", 1, Feedthrough::none());
+}
 
 void Sine::calc_output(const Context& ctx, int, double* y) const {
   y[0] = p_.bias + p_.amplitude * std::sin(p_.frequency * ctx.time() + p_.phase);

@@ -15,6 +15,7 @@ constexpr double kHysteresis = 1e-14;
 // --- SlidingModeBase ---
 
 SlidingModeBase::SlidingModeBase(double boundary) : boundary_(boundary) {
+  declare_no_time_events();
   if (ideal()) {
     add_discrete_states({1.0});
     add_zero_crossing("sign");

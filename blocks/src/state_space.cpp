@@ -15,13 +15,18 @@ const ParamTable<StateSpace::Params>& StateSpace::param_table() {
 }
 
 StateSpace::StateSpace(const Params& p) {
-  sys_ = {p.A, p.B, p.C, p.D};
+  declare_no_time_events();
+  sys_.A = p.A;
+  sys_.B = p.B;
+  sys_.C = p.C;
+  sys_.D = p.D;
   if (sys_.A.size() == 0) {  // a static gain y = D u
     sys_.A.resize(0, 0);
     sys_.B.resize(0, p.D.cols());
     sys_.C.resize(p.D.rows(), 0);
   }
   sys_.check_shapes();
+  sys_.finish();
   std::vector<double> x0 = p.x0;
   if (x0.empty()) x0.assign(sys_.states(), 0.0);
   if (static_cast<int>(x0.size()) != sys_.states())

@@ -11,6 +11,7 @@ const ParamTable<Sum::Params>& Sum::param_table() {
 }
 
 Sum::Sum(const Params& p) : width_(p.width) {
+  declare_no_time_events();
   for (char c : p.signs) {
     if (c == '|' || c == ' ') continue;
     if (c != '+' && c != '-')

@@ -50,7 +50,9 @@ const ParamTable<TransferFunction::Params>& TransferFunction::param_table() {
 
 TransferFunction::TransferFunction(const Params& p)
     : sys_(realize_transfer_function(p.num, p.den)) {
+  declare_no_time_events();
   sys_.balance();
+  sys_.finish();
   add_input("u");
   add_output("y", 1, sys_.has_feedthrough() ? Feedthrough::all() : Feedthrough::none());
   if (p.output_derivative) {

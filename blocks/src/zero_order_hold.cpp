@@ -11,6 +11,7 @@ const ParamTable<ZeroOrderHold::Params>& ZeroOrderHold::param_table() {
 }
 
 ZeroOrderHold::ZeroOrderHold(const Params& p) : width_(p.width) {
+  declare_no_time_events();
   // sample_time, offset and width are checked by add_input / add_sample_time.
   add_input("u", width_);
   add_output("y", width_, Feedthrough::none());

@@ -25,7 +25,7 @@ EventInstant::EventInstant(ModelEval& ev, const SimOptions& opt, Result& result)
   root_flags_.assign(nzc, 0);
   const int nb = static_cast<int>(m.blocks().size());
   for (int b = 0; b < nb; ++b) {
-    event_blocks_.push_back(b);  // any block may have time events
+    if (m.blocks()[b].block->has_time_events()) event_blocks_.push_back(b);
     for (std::size_t z = 0; z < m.blocks()[b].block->zero_crossings().size(); ++z)
       zc_owner_.push_back({b, static_cast<int>(z)});
   }

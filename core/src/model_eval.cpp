@@ -25,7 +25,12 @@ ModelEval::ModelEval(const Model& m) : model_(m) {
   frame.xd = xd.data();
   frame.signals = signals.data();
   frame.work = work_.data();
-  for (const auto& fb : m.blocks()) contexts_.emplace_back(&frame, &fb.slots);
+  // The blocks' slots copied together: their offset arrays then sit side by side in memory,
+  // which a large model's evaluation walks in order (the model's own copies are spread among
+  // the names and blocks it holds).
+  slots_.reserve(m.blocks().size());
+  for (const auto& fb : m.blocks()) slots_.push_back(fb.slots);
+  for (const auto& s : slots_) contexts_.emplace_back(&frame, &s);
   for (const OutputEval& e : m.schedule()) {
     const FlatBlock& fb = m.blocks()[e.block];
     eval_.push_back({fb.block.get(), &contexts_[e.block], e.port,

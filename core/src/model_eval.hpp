@@ -74,7 +74,7 @@ class ModelEval {
   void eval_zero_crossings(double* g);
 
   // For an event handler of block b: may change the states and sets `changed`.
-  EventContext event_context(int b) { return EventContext(&frame, &block(b).slots, &changed); }
+  EventContext event_context(int b) { return EventContext(&frame, &slots_[b], &changed); }
   const Context& context(int b) const { return contexts_[b]; }
   Work& work(int b) const { return *work_[b]; }
 
@@ -143,6 +143,7 @@ class ModelEval {
   const Model& model_;
   std::vector<std::unique_ptr<Work>> owned_work_;
   std::vector<Work*> work_;
+  std::vector<BlockSlots> slots_;  // copies of the model's, contiguous
   std::vector<Context> contexts_;
   std::vector<EvalStep> eval_, rhs_eval_, root_eval_;  // all, for the RHS, for the roots
   std::vector<DerivStep> derivs_;

@@ -189,7 +189,7 @@ TEST(Jacobian, APluginBlockWithoutPartialsIsDifferentiatedNumerically) {
   o.rtol = 1e-9;
   o.atol = 1e-12;
   const Model m(d);
-  const JacobianAt J = jacobian_at(m, until(o, 1.3));
+  const JacobianAt J = jacobian_at(m, run_until(o, 1.3));
   EXPECT_GE(J.numeric_blocks, 1);
   expect_matches(J, 1e-6, "plugin loop");
   // The closed loop x'' + 0.5 x' + x = 2 (sin 3t - x): both Jacobians give the same run.

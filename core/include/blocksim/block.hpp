@@ -101,6 +101,9 @@ class Block {
   // solver goes on after them without a restart (Model::quiet_events).
   bool observer() const { return observer_; }
   double max_step() const { return max_step_; }
+  // False when the block declared that it never has time events (then the engine does not ask
+  // its next_time_event() at every solver return: O(size) per step for large models).
+  bool has_time_events() const { return time_events_; }
 
   // --- Jacobian structure and partial derivatives (optional) ---
   // Which of the block's states and input elements each derivative and each output element
@@ -157,6 +160,8 @@ class Block {
   void request_step_hook() { step_hook_ = true; }
   void limit_step(double h) { max_step_ = h; }
   void declare_observer() { observer_ = true; }
+  // This block's next_time_event() is always kInfinity (it does not override it).
+  void declare_no_time_events() { time_events_ = false; }
   // Declares that `of` depends on `wrt` (after the ports and states they name); returns the
   // entry's index in calc_partials' values. Once a block declares one entry, its pattern is
   // exactly the declared entries. An output may depend only on its feedthrough inputs.
@@ -179,6 +184,7 @@ class Block {
   std::vector<SampleTime> sample_times_;
   bool step_hook_ = false;
   bool observer_ = false;
+  bool time_events_ = true;
   double max_step_ = kInfinity;
   std::vector<Partial> partials_;
   bool declares_pattern_ = false, provides_partials_ = false;
