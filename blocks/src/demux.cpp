@@ -26,6 +26,7 @@ Demux::Demux(const Params& p) : widths_(support::parse_widths(p.widths)) {
   for (std::size_t i = 0; i < widths_.size(); ++i)
     declare_diagonal(Of::output(static_cast<int>(i)), Wrt::input(0, offsets_[i]), widths_[i]);
   provide_partials();
+  declare_linear();
 }
 
 void Demux::calc_partials(const Context&, double* values) const {

@@ -33,6 +33,7 @@ Gain::Gain(const Params& p) : k_(p.k), scalar_(p.k.size() == 1), width_(p.width)
           declare_partial(Of::output(0, static_cast<int>(i)), Wrt::input(0, static_cast<int>(j)));
   }
   provide_partials();
+  declare_linear();
 }
 
 void Gain::calc_partials(const Context&, double* values) const {

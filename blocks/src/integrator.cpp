@@ -66,6 +66,7 @@ Integrator::Integrator(const Params& p)
   declare_diagonal(Of::output(0), Wrt::state(0), width_);      // dy/dx = 1
   declare_diagonal(Of::derivative(0), Wrt::input(0), width_);  // d(dx/dt)/du = 1, 0 when held
   provide_partials();
+  if (!limited_) declare_linear();  // x' = u, y = x (a reset only jumps x)
 }
 
 void Integrator::calc_partials(const Context& ctx, double* values) const {

@@ -27,6 +27,7 @@ Mux::Mux(const Params& p) : widths_(support::parse_widths(p.widths)) {
     offset += widths_[i];
   }
   provide_partials();
+  declare_linear();
 }
 
 void Mux::calc_partials(const Context&, double* values) const {

@@ -40,6 +40,7 @@ StateSpace::StateSpace(const Params& p) {
     partials_.push_back(v);
   });
   provide_partials();
+  declare_linear();
 }
 
 void StateSpace::calc_partials(const Context&, double* values) const {

@@ -26,6 +26,7 @@ Sum::Sum(const Params& p) : width_(p.width) {
   for (std::size_t i = 0; i < signs_.size(); ++i)
     declare_diagonal(Of::output(0), Wrt::input(static_cast<int>(i)), width_);
   provide_partials();
+  declare_linear();
 }
 
 void Sum::calc_partials(const Context&, double* values) const {

@@ -76,6 +76,7 @@ TransferFunction::TransferFunction(const Params& p)
     if (cb_ != 0.0) declare(Of::output(1), Wrt::input(0), cb_);
   }
   provide_partials();
+  declare_linear();
 }
 
 void TransferFunction::calc_partials(const Context&, double* values) const {

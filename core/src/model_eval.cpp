@@ -39,6 +39,7 @@ ModelEval::ModelEval(const Model& m) : model_(m) {
   }
   for (int b : m.state_blocks())
     derivs_.push_back({m.blocks()[b].block.get(), &contexts_[b], m.blocks()[b].slots.x_offset, b});
+  build_linear_terms();
   const auto rhs = needed_outputs(m, [](const Block& b) { return b.num_states() > 0; });
   const auto roots = needed_outputs(m, [](const Block& b) { return !b.zero_crossings().empty(); });
   for (std::size_t k = 0; k < eval_.size(); ++k) {
@@ -83,6 +84,40 @@ std::vector<int> ModelEval::evaluation_order() const {
   order.reserve(eval_.size());
   for (const EvalStep& e : eval_) order.push_back(e.flat);
   return order;
+}
+
+// Linear blocks' terms, from their partials, evaluated once (they are constants). An entry that
+// is a term of an unconnected input (which reads zeros) is left out.
+void ModelEval::build_linear_terms() {
+  frame.x = x.data();
+  std::vector<double> values;
+  auto add_terms = [&](int b, int port, bool& linear, int& begin, int& end) {
+    linear = true;
+    const FlatBlock& fb = model_.blocks()[b];
+    const std::vector<Partial> pattern = fb.block->jacobian_pattern();
+    values.assign(pattern.size(), 0.0);
+    guarded(b, [&] { fb.block->calc_partials(contexts_[b], values.data()); });
+    begin = static_cast<int>(lin_.size());
+    for (std::size_t e = 0; e < pattern.size(); ++e) {
+      const Partial& p = pattern[e];
+      if (p.of_port != port) continue;
+      int src;
+      if (p.wrt_port < 0) {
+        src = -(fb.slots.x_offset + p.wrt_index) - 1;
+      } else {
+        if (!fb.slots.input_connected[p.wrt_port]) continue;
+        src = fb.slots.input_offsets[p.wrt_port] + p.wrt_index;
+      }
+      lin_.push_back({p.of_index, src, values[e]});
+    }
+    end = static_cast<int>(lin_.size());
+    std::stable_sort(lin_.begin() + begin, lin_.end(),
+                     [](const LinearTerm& l, const LinearTerm& r) { return l.dst < r.dst; });
+  };
+  for (EvalStep& e : eval_)
+    if (e.block->linear()) add_terms(e.flat, e.port, e.linear, e.lin_begin, e.lin_end);
+  for (DerivStep& d : derivs_)
+    if (d.block->linear()) add_terms(d.flat, -1, d.linear, d.lin_begin, d.lin_end);
 }
 
 std::vector<OutputEval> ModelEval::rhs_schedule() const {

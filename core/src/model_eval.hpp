@@ -44,14 +44,7 @@ class ModelEval {
   // integrated reads (measurements, displays, logged-only signals) wait for accepted points.
   bool eval_rhs_outputs() { return eval_some(rhs_eval_); }
   // Step k of the schedule alone (the start initialises blocks between steps).
-  void eval_output_step(std::size_t k) {
-    const EvalStep& e = eval_[k];
-    try {
-      e.block->calc_output(*e.ctx, e.port, e.y);
-    } catch (...) {
-      rethrow_naming(e.flat);
-    }
-  }
+  void eval_output_step(std::size_t k) { run_one(eval_[k]); }
   bool eval_root_outputs() { return eval_some(root_eval_); }
 
   // dx/dt at the frame (outputs evaluated). 0, or 1 for a non-finite derivative (noted).
@@ -60,7 +53,10 @@ class ModelEval {
     try {
       for (const DerivStep& d : derivs_) {
         current = &d;
-        d.block->calc_derivatives(*d.ctx, dx + d.offset);
+        if (d.linear)
+          eval_linear(dx + d.offset, d.block->num_states(), d.lin_begin, d.lin_end);
+        else
+          d.block->calc_derivatives(*d.ctx, dx + d.offset);
       }
     } catch (...) {
       rethrow_naming(current->flat);
@@ -107,14 +103,50 @@ class ModelEval {
     int port;
     double* y;
     int width;
-    int flat;  // index in the model, for messages
+    int flat;             // index in the model, for messages
+    bool linear = false;  // evaluated from its terms lin_[lin_begin, lin_end) (Block::linear())
+    int lin_begin = 0, lin_end = 0;
   };
+  // out[dst] += value * (src >= 0 ? signals[src] : x[-src - 1]): a linear block's output or
+  // derivatives from its constant partials.
+  struct LinearTerm {
+    int dst, src;
+    double value;
+  };
+  // Rows in order, each summed in a register and written once (terms are sorted by row; an
+  // accumulation through memory stalled on every store-to-load forward).
+  void eval_linear(double* out, int width, int begin, int end) const {
+    const double* sig = frame.signals;
+    const double* xs = frame.x;
+    const LinearTerm* t = lin_.data() + begin;
+    const LinearTerm* last = lin_.data() + end;
+    for (int k = 0; k < width; ++k) {
+      double acc = 0.0;
+      for (; t != last && t->dst == k; ++t)
+        acc += t->value * (t->src >= 0 ? sig[t->src] : xs[-t->src - 1]);
+      out[k] = acc;
+    }
+  }
+  void run_one(const EvalStep& e) {
+    if (e.linear) {
+      eval_linear(e.y, e.width, e.lin_begin, e.lin_end);
+      return;
+    }
+    try {
+      e.block->calc_output(*e.ctx, e.port, e.y);
+    } catch (...) {
+      rethrow_naming(e.flat);
+    }
+  }
   void run(const std::vector<EvalStep>& steps) {
     const EvalStep* current = nullptr;
     try {  // free unless something throws: no work per block beyond remembering which one
       for (const EvalStep& e : steps) {
         current = &e;
-        e.block->calc_output(*e.ctx, e.port, e.y);
+        if (e.linear)
+          eval_linear(e.y, e.width, e.lin_begin, e.lin_end);
+        else
+          e.block->calc_output(*e.ctx, e.port, e.y);
       }
     } catch (...) {
       rethrow_naming(current->flat);
@@ -134,7 +166,10 @@ class ModelEval {
     const Context* ctx;
     int offset;
     int flat;
+    bool linear = false;
+    int lin_begin = 0, lin_end = 0;
   };
+  void build_linear_terms();
   void outputs_not_finite(bool strict, const std::vector<EvalStep>& steps);
   static std::vector<char> needed_outputs(const Model& m,
                                           const std::function<bool(const Block&)>& uses);
@@ -146,6 +181,7 @@ class ModelEval {
   std::vector<BlockSlots> slots_;  // copies of the model's, contiguous
   std::vector<Context> contexts_;
   std::vector<EvalStep> eval_, rhs_eval_, root_eval_;  // all, for the RHS, for the roots
+  std::vector<LinearTerm> lin_;
   std::vector<DerivStep> derivs_;
 };
 

@@ -115,6 +115,10 @@ class Block {
   // True when calc_partials() gives the values of the declared entries; otherwise the engine
   // differentiates the block numerically, along the few directions the model's colouring needs.
   bool provides_partials() const { return provides_partials_; }
+  // True when the outputs and derivatives are exactly the declared partials, constants, times
+  // the states and inputs (Gain, Sum, Mux, TransferFunction, ...): the engine then evaluates the
+  // block from them, as flat multiply-adds, instead of calling calc_output/calc_derivatives.
+  bool linear() const { return linear_; }
   // values[i] = the value of the i-th declared entry at ctx (entries for the same pair add up).
   // Called with the inputs evaluated, like calc_output; a mode (e.g. a Saturation's) selects
   // the branch, as it does for the outputs.
@@ -175,6 +179,9 @@ class Block {
     declares_pattern_ = true;
     provides_partials_ = true;
   }
+  // The block is linear with constant partials (see linear()); after provide_partials(). Its
+  // calc_output/calc_derivatives must still compute the same values (plain evaluation, checks).
+  void declare_linear() { linear_ = true; }
 
  private:
   std::vector<InputPort> inputs_;
@@ -187,7 +194,7 @@ class Block {
   bool time_events_ = true;
   double max_step_ = kInfinity;
   std::vector<Partial> partials_;
-  bool declares_pattern_ = false, provides_partials_ = false;
+  bool declares_pattern_ = false, provides_partials_ = false, linear_ = false;
 };
 
 }  // namespace blocksim
