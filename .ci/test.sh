@@ -46,4 +46,5 @@ echo "== benchmark (informational, never an assertion)"
 ./build/benchmarks/bench_custom_block 51
 ./build/benchmarks/bench_ensemble 5
 ./build/benchmarks/bench_lag_chain 3
+./build/benchmarks/bench_loops 3
 .venv/bin/python benchmarks/ensemble_dask.py 10000

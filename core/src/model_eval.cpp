@@ -38,7 +38,8 @@ ModelEval::ModelEval(const Model& m) : model_(m) {
                      fb.block->outputs()[e.port].width, e.block});
   }
   for (int b : m.state_blocks())
-    derivs_.push_back({m.blocks()[b].block.get(), &contexts_[b], m.blocks()[b].slots.x_offset, b});
+    derivs_.push_back({m.blocks()[b].block.get(), &contexts_[b], m.blocks()[b].slots.x_offset, b,
+                       m.blocks()[b].block->num_states()});
   build_linear_terms();
   const auto rhs = needed_outputs(m, [](const Block& b) { return b.num_states() > 0; });
   const auto roots = needed_outputs(m, [](const Block& b) { return !b.zero_crossings().empty(); });

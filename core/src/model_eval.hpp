@@ -54,7 +54,7 @@ class ModelEval {
       for (const DerivStep& d : derivs_) {
         current = &d;
         if (d.linear)
-          eval_linear(dx + d.offset, d.block->num_states(), d.lin_begin, d.lin_end);
+          eval_linear(dx + d.offset, d.width, d.lin_begin, d.lin_end);
         else
           d.block->calc_derivatives(*d.ctx, dx + d.offset);
       }
@@ -166,6 +166,7 @@ class ModelEval {
     const Context* ctx;
     int offset;
     int flat;
+    int width;  // its states (not read from the block: a cache miss per block in large models)
     bool linear = false;
     int lin_begin = 0, lin_end = 0;
   };

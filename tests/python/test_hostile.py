@@ -261,8 +261,10 @@ DENORMAL = {"version": 1, "blocks": [
     ("denormal_gain", [], 0, []),
     ("vanishing_boundary_layer", ["--set", "boundary=1e-300"], 1,
      ["chattering", "smc: zero crossing"]),
+    # A layer this thin is a sign: the chattering guard or the stall guard ends it, whichever
+    # trips first (which depends on the Newton iteration's Jacobian).
     ("tiny_boundary_layer", ["--set", "boundary=1e-12"], 1,
-     ["the solver is stuck", "(last event: smc: zero crossing"]),
+     [("the solver is stuck", "chattering"), "smc: zero crossing"]),
     ("vanishing_delay", ["--set", "delay.delay=1e-9"], 1,
      ['block "delay" (type TransportDelay) limits the step to 1e-9 s', "a delay this short"]),
 ])
@@ -278,8 +280,8 @@ def test_degenerate_models_end_in_bounded_time(cli, tmp_path, case, args, code, 
     r = run(cli, "run", path, "-q", *args, timeout=60)
     elapsed = time.monotonic() - start
     assert r.returncode == code, r.stderr
-    for f in fragments:
-        assert f in r.stderr, (f, r.stderr)
+    for f in fragments:  # a tuple: any one of them
+        assert any(g in r.stderr for g in (f if isinstance(f, tuple) else (f,))), (f, r.stderr)
     assert "nan" not in r.stderr.lower()
     assert elapsed < 10, elapsed  # all well under a second on the CI machine
 
