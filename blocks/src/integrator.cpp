@@ -67,6 +67,7 @@ Integrator::Integrator(const Params& p)
   declare_diagonal(Of::derivative(0), Wrt::input(0), width_);  // d(dx/dt)/du = 1, 0 when held
   provide_partials();
   if (!limited_) declare_linear();  // x' = u, y = x (a reset only jumps x)
+  if (!limited_ && reset_ == Reset::None) declare_no_time_events();  // no mode to refresh
 }
 
 void Integrator::calc_partials(const Context& ctx, double* values) const {
