@@ -120,16 +120,16 @@ int main(int argc, char** argv) {
       "chain of N lags 1/(s+1), step input, t = [0, 10] s, 101 outputs, rtol 1e-6, "
       "atol 1e-9, median of %d; hand-written: band LU with the exact Jacobian\n",
       reps);
-  std::printf("%6s %8s %8s %9s %9s %6s %6s %4s %6s %6s %4s %7s %7s  %s\n", "N", "load", "compile",
-              "blocksim", "hand", "ratio", "steps", "jac", "rhs", "h.stp", "h.jac", "MiB", "h.MiB",
-              "solver / jacobian");
+  std::printf("%6s %8s %8s %7s %9s %9s %6s %6s %4s %6s %6s %4s %7s %7s  %s\n", "N", "load",
+              "compile", "mod.MiB", "blocksim", "hand", "ratio", "steps", "jac", "rhs", "h.stp",
+              "h.jac", "MiB", "h.MiB", "solver / jacobian");
   double t1000 = 0, t10000 = 0;
   for (int n : {10, 100, 1000, 10000}) {
     const std::string text = chain_json(n);
     std::vector<double> tl, tc, te, th;
     blocksim::Result r;
     Hand h;
-    double peak = 0;
+    double peak = 0, model_mib = 0;
     blocksim::SimOptions o;
     o.t_end = 10;
     o.output_step = 0.1;
@@ -137,6 +137,7 @@ int main(int argc, char** argv) {
     o.atol = 1e-9;
     o.log = {"lag" + std::to_string(n) + ".y"};
     for (int k = 0; k < reps; ++k) {
+      const double before = bench::current_memory_mib();
       auto t0 = clock_type::now();
       const blocksim::DiagramFile f =
           blocksim::load_diagram_json(blocksim::parse_json_text(text, "chain"), "chain");
@@ -144,6 +145,7 @@ int main(int argc, char** argv) {
       t0 = clock_type::now();
       const blocksim::Model m(f.diagram);
       tc.push_back(seconds_since(t0));
+      if (k == 0) model_mib = bench::current_memory_mib() - before;  // diagram file + model
       const double base = bench::reset_peak_memory();
       t0 = clock_type::now();
       r = blocksim::simulate(m, o);
@@ -158,14 +160,16 @@ int main(int argc, char** argv) {
     if (n == 1000) t1000 = e;
     if (n == 10000) t10000 = e;
     std::printf(
-        "%6d %7.4fs %7.4fs %8.4fs %8.4fs %6.3f %6ld %4ld %6ld %6ld %4ld %7.1f %7.1f  %s / %s\n", n,
-        median(tl), median(tc), e, hw, e / hw, r.stats.steps, r.stats.jac_evals, r.stats.rhs_evals,
+        "%6d %7.4fs %7.4fs %7.1f %8.4fs %8.4fs %6.3f %6ld %4ld %6ld %6ld %4ld %7.1f %7.1f  %s / %s\n",
+        n, median(tl), median(tc), model_mib, e, hw, e / hw, r.stats.steps, r.stats.jac_evals, r.stats.rhs_evals,
         h.steps, h.jac, peak, h.peak_mib, r.linear_solver.c_str(), r.jacobian.c_str());
     const double diff = std::fabs(r.column(o.log[0]).back() - h.last);
     if (diff > 1e-5) std::printf("  (last output differs by %.2e)\n", diff);
   }
   std::printf("growth exponent of the run time from N = 1000 to 10000: %.3f\n",
               std::log(t10000 / t1000) / std::log(10.0));
-  std::printf("(MiB: resident memory the run added at its peak, results included)\n");
+  std::printf(
+      "(mod.MiB: resident memory of the loaded diagram file and compiled model; MiB: what the "
+      "run added at its peak, results included)\n");
   return 0;
 }
