@@ -160,9 +160,11 @@ int main(int argc, char** argv) {
     if (n == 1000) t1000 = e;
     if (n == 10000) t10000 = e;
     std::printf(
-        "%6d %7.4fs %7.4fs %7.1f %8.4fs %8.4fs %6.3f %6ld %4ld %6ld %6ld %4ld %7.1f %7.1f  %s / %s\n",
-        n, median(tl), median(tc), model_mib, e, hw, e / hw, r.stats.steps, r.stats.jac_evals, r.stats.rhs_evals,
-        h.steps, h.jac, peak, h.peak_mib, r.linear_solver.c_str(), r.jacobian.c_str());
+        "%6d %7.4fs %7.4fs %7.1f %8.4fs %8.4fs %6.3f %6ld %4ld %6ld %6ld %4ld %7.1f %7.1f  %s / "
+        "%s\n",
+        n, median(tl), median(tc), model_mib, e, hw, e / hw, r.stats.steps, r.stats.jac_evals,
+        r.stats.rhs_evals, h.steps, h.jac, peak, h.peak_mib, r.linear_solver.c_str(),
+        r.jacobian.c_str());
     const double diff = std::fabs(r.column(o.log[0]).back() - h.last);
     if (diff > 1e-5) std::printf("  (last output differs by %.2e)\n", diff);
   }
