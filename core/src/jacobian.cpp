@@ -8,8 +8,8 @@
 
 namespace blocksim::sim {
 
-JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol)
-    : ev_(ev), rtol_(rtol), atol_(atol) {
+JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol, bool all_outputs)
+    : ev_(ev), rtol_(rtol), atol_(atol), all_outputs_(all_outputs) {
   const Model& m = ev.model();
   n_ = m.num_states();
   signal_size_ = static_cast<int>(ev.signals.size());
@@ -18,7 +18,7 @@ JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol)
   // The blocks the derivatives read: those with states and those whose outputs they read.
   std::vector<char> relevant(nb, 0);
   for (int b : m.state_blocks()) relevant[b] = 1;
-  for (const OutputEval& e : ev.rhs_schedule()) relevant[e.block] = 1;
+  for (const OutputEval& e : all_outputs ? m.schedule() : ev.rhs_schedule()) relevant[e.block] = 1;
   std::vector<std::vector<Partial>> patterns(nb);
   partial_offset_.assign(nb, -1);
   partial_count_.assign(nb, 0);
@@ -95,7 +95,7 @@ void JacobianAssembler::build_segments(const std::vector<std::vector<Partial>>& 
     s.term_end = static_cast<int>(terms_.size());
     segments_.push_back(s);
   };
-  for (const OutputEval& e : ev_.rhs_schedule()) {
+  for (const OutputEval& e : all_outputs_ ? m.schedule() : ev_.rhs_schedule()) {
     const FlatBlock& fb = m.blocks()[e.block];
     add(e.block, e.port, fb.slots.output_offsets[e.port], fb.block->outputs()[e.port].width);
   }
@@ -158,12 +158,9 @@ void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& p
   pattern_ = pattern_from_rows(n_, row_start, cols);
 }
 
-int JacobianAssembler::evaluate(double t, const double* x, const double* fx, double* values) {
-  std::copy(x, x + n_, x_.begin());
-  ev_.set_frame(t, x_.data());
-  if (!ev_.eval_rhs_outputs()) return 1;
+bool JacobianAssembler::prepare_values(double t, const double* fx) {
   if (!fx && numeric_blocks_ > 0) {
-    if (ev_.eval_derivatives(fx_.data()) != 0) return 1;
+    if (ev_.eval_derivatives(fx_.data()) != 0) return false;
     fx = fx_.data();
   }
   base_f_ = fx;
@@ -173,9 +170,34 @@ int JacobianAssembler::evaluate(double t, const double* x, const double* fx, dou
     ev_.guarded(b, [&] { m.blocks()[b].block->calc_partials(ev_.context(b), v); });
     if (!all_finite(v, partial_count_[b])) {
       ev_.nonfinite.note(m.blocks()[b], "a partial derivative", t);
-      return 1;
+      return false;
     }
   }
+  return true;
+}
+
+bool JacobianAssembler::prepare(double t, const double* x) {
+  std::copy(x, x + n_, x_.begin());
+  ev_.set_frame(t, x_.data());
+  if (!(all_outputs_ ? ev_.eval_outputs(false) : ev_.eval_rhs_outputs())) return false;
+  return prepare_values(t, nullptr);
+}
+
+bool JacobianAssembler::direction(const double* state_seed, int inject, double amount) {
+  std::copy(state_seed, state_seed + n_, tangent_.begin() + signal_size_);
+  inject_ = inject;
+  inject_amount_ = amount;
+  const bool ok = run_segments();
+  inject_ = -1;
+  std::fill(tangent_.begin() + signal_size_, tangent_.end(), 0.0);
+  return ok;
+}
+
+int JacobianAssembler::evaluate(double t, const double* x, const double* fx, double* values) {
+  std::copy(x, x + n_, x_.begin());
+  ev_.set_frame(t, x_.data());
+  if (!ev_.eval_rhs_outputs()) return 1;
+  if (!prepare_values(t, fx)) return 1;
   // Each seed column is scaled to the increment CVODE's own difference quotient would use for
   // that state, sqrt(eps) times its size (|x|, or atol/rtol, where the tolerances balance): then
   // a block differentiated numerically sees the perturbation CVODE's would, and for the others
@@ -205,13 +227,15 @@ bool JacobianAssembler::run_segments() {
     double* out = s.port < 0 ? dtangent_.data() : tangent_.data();
     if (s.numeric) {
       if (!numeric_segment(s, out)) return false;
-      continue;
+    } else {
+      std::fill(out + s.dst, out + s.dst + s.size, 0.0);
+      for (int k = s.term_begin; k < s.term_end; ++k) {
+        const Term& term = terms_[k];
+        out[term.dst] += partials_[term.value] * tangent_[term.src];
+      }
     }
-    std::fill(out + s.dst, out + s.dst + s.size, 0.0);
-    for (int k = s.term_begin; k < s.term_end; ++k) {
-      const Term& term = terms_[k];
-      out[term.dst] += partials_[term.value] * tangent_[term.src];
-    }
+    if (s.port >= 0 && inject_ >= s.dst && inject_ < s.dst + s.size)
+      out[inject_] += inject_amount_;  // an analysis point: readers see the signal perturbed
   }
   return true;
 }

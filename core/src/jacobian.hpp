@@ -25,7 +25,8 @@ namespace blocksim::sim {
 class JacobianAssembler {
  public:
   // rtol, atol: the run's tolerances, which scale the difference quotients like CVODE's.
-  JacobianAssembler(ModelEval& ev, double rtol, double atol);
+  // all_outputs: also every output nothing integrated reads (for linearisation's C and D).
+  JacobianAssembler(ModelEval& ev, double rtol, double atol, bool all_outputs = false);
   JacobianAssembler(const JacobianAssembler&) = delete;
   JacobianAssembler& operator=(const JacobianAssembler&) = delete;
 
@@ -38,6 +39,15 @@ class JacobianAssembler {
   // does), else nullptr. Returns 0, or 1 when a value is not finite (noted in the evaluator).
   // Leaves the evaluator's frame pointing at its own copy of x.
   int evaluate(double t, const double* x, const double* fx, double* values);
+
+  // Directional derivatives one at a time (linearisation): prepare() at (t, x), then each
+  // direction() pushes state seeds (n values, of difference-quotient size where blocks are
+  // differentiated numerically) plus `amount` added to the signal at offset `inject` (-1: none)
+  // through the model. Both return false when a value is not finite (noted).
+  bool prepare(double t, const double* x);
+  bool direction(const double* state_seed, int inject, double amount);
+  const double* derivative_tangent() const { return dtangent_.data(); }
+  double signal_tangent(int offset) const { return tangent_[offset]; }
 
  private:
   // One term of the tangent pass: out[dst] += partials_[value] * tangent_[src]; out is the
@@ -81,6 +91,10 @@ class JacobianAssembler {
   std::vector<double> dtangent_;  // derivative tangents: J times the seed
   std::vector<double> scratch_, saved_;
   const double* base_f_ = nullptr;  // f(t, x) of the current evaluation
+  bool all_outputs_ = false;
+  int inject_ = -1;  // a signal offset a direction perturbs, -1: none
+  double inject_amount_ = 0.0;
+  bool prepare_values(double t, const double* fx);  // outputs evaluated: base f, partials
 };
 
 }  // namespace blocksim::sim

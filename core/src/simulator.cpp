@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <new>
 #include <stdexcept>
@@ -9,12 +10,14 @@
 #include "blocksim/diagram.hpp"
 #include "blocksim/errors.hpp"
 #include "blocksim/jacobian.hpp"
+#include "blocksim/linearize.hpp"
 #include "cvode_integrator.hpp"
 #include "event_instant.hpp"
 #include "jacobian.hpp"
 #include "model_eval.hpp"
 #include "output_log.hpp"
 #include "run_guards.hpp"
+#include "suggest.hpp"
 
 namespace blocksim {
 namespace {
@@ -37,6 +40,14 @@ class Run final : public OdeSystem {
   Result run();
   // After run(): df/dx where the run ended, assembled and by central differences.
   JacobianAt jacobian_here();
+  // The blocks initialised at t_start, as a run starts, without integrating.
+  void start_only() {
+    instant_.start(opt_.t_start);
+    run_step_hooks();
+  }
+  // After run() or start_only(): the linear model there (blocksim/linearize.hpp).
+  LinearModel linear_model_here(const std::vector<std::string>& inputs,
+                                const std::vector<std::string>& outputs);
 
   // --- OdeSystem ---
   int rhs(double t, const double* x, double* dx) override {
@@ -313,7 +324,102 @@ JacobianAt Run::jacobian_here() {
   return out;
 }
 
+const SignalInfo& analysis_signal(const Model& m, const std::string& name, const char* role) {
+  if (const SignalInfo* s = m.find_signal(name)) return *s;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < m.signals().size() && i < 5000; ++i)
+    names.push_back(m.signals()[i].name);
+  const std::string shown = name.size() <= 200 ? name : name.substr(0, 197) + "...";
+  throw DiagramError(std::string("linearize: ") + role + " \"" + shown + "\" is no signal",
+                     suggestion_hint(name, names));
+}
+
+LinearModel Run::linear_model_here(const std::vector<std::string>& inputs,
+                                   const std::vector<std::string>& outputs) {
+  const Model& m = ev_.model();
+  for (const auto& fb : m.blocks())
+    if (fb.type == "TransportDelay" && fb.block->num_states() == 0 &&
+        fb.block->jacobian_pattern().empty())
+      throw DiagramError("linearize: block \"" + fb.path +
+                             "\" (TransportDelay) delays its input, which has no "
+                             "finite-dimensional linearisation",
+                         "replace the delay by a Pade approximation (a TransferFunction) for the "
+                         "analysis, or open the loop before it");
+  struct Point {
+    int offset;
+    std::string name;
+  };
+  auto expand = [&](const std::vector<std::string>& names, const char* role) {
+    std::vector<Point> out;
+    for (const auto& n : names) {
+      const SignalInfo& s = analysis_signal(m, n, role);
+      for (int k = 0; k < s.width; ++k)
+        out.push_back({s.offset + k, s.width == 1 ? n : n + "[" + std::to_string(k) + "]"});
+    }
+    return out;
+  };
+  const std::vector<Point> in = expand(inputs, "input"), out = expand(outputs, "output");
+  const int n = m.num_states();
+  const auto nn = static_cast<std::size_t>(n), ni = in.size(), no = out.size();
+  LinearModel lm;
+  lm.t = ev_.frame.t;
+  lm.x.assign(ev_.x.begin(), ev_.x.begin() + n);
+  for (int b : m.state_blocks()) {
+    const FlatBlock& fb = m.blocks()[b];
+    const int nx = fb.block->num_states();
+    for (int i = 0; i < nx; ++i)
+      lm.states.push_back(nx == 1 ? fb.path : fb.path + "[" + std::to_string(i) + "]");
+  }
+  for (const Point& p : in) lm.inputs.push_back(p.name);
+  for (const Point& p : out) lm.outputs.push_back(p.name);
+  lm.A.assign(nn * nn, 0.0);
+  lm.B.assign(nn * ni, 0.0);
+  lm.C.assign(no * nn, 0.0);
+  lm.D.assign(no * ni, 0.0);
+  JacobianAssembler jac(ev_, opt_.rtol, opt_.atol, true);
+  std::vector<double> xs(lm.x), seed(std::max<std::size_t>(nn, 1), 0.0);
+  if (n == 0) xs.assign(1, 0.0);
+  auto fail = [&] {
+    if (!ev_.nonfinite.empty()) ev_.nonfinite.raise();
+    throw SolverError("linearize: a value is not finite at t = " + fmt_time(lm.t), "", lm.t);
+  };
+  if (!jac.prepare(lm.t, xs.data())) fail();
+  // Increments of difference-quotient size (they cancel for blocks with partials).
+  const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+  const double typical = opt_.atol > 0 ? opt_.atol / opt_.rtol : 1.0;
+  auto column = [&](int inject, double inc, std::vector<double>& top, std::vector<double>& bottom,
+                    std::size_t col, std::size_t cols) {
+    if (!jac.direction(seed.data(), inject, inject >= 0 ? inc : 0.0)) fail();
+    for (std::size_t i = 0; i < nn; ++i) top[i * cols + col] = jac.derivative_tangent()[i] / inc;
+    for (std::size_t i = 0; i < no; ++i)
+      bottom[i * cols + col] = jac.signal_tangent(out[i].offset) / inc;
+  };
+  for (std::size_t j = 0; j < nn; ++j) {
+    const double inc = srur * std::max({std::fabs(lm.x[j]), typical, 1e-300});
+    seed[j] = inc;
+    column(-1, inc, lm.A, lm.C, j, nn);
+    seed[j] = 0.0;
+  }
+  for (std::size_t j = 0; j < ni; ++j) {
+    const double inc = srur * std::max(1.0, std::fabs(ev_.signals[in[j].offset]));
+    column(in[j].offset, inc, lm.B, lm.D, j, ni);
+  }
+  return lm;
+}
+
 }  // namespace
+
+LinearModel linearize(const Model& model, const std::vector<std::string>& inputs,
+                      const std::vector<std::string>& outputs, const SimOptions& options,
+                      bool at_start) {
+  check_sim_options(options);
+  Run run(model, options);
+  if (at_start)
+    run.start_only();
+  else
+    run.run();
+  return run.linear_model_here(inputs, outputs);
+}
 
 JacobianAt jacobian_at(const Model& model, const SimOptions& options) {
   check_sim_options(options);

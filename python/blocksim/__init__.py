@@ -35,3 +35,7 @@ from .ensemble import (EnsembleResult, LogUniform, Normal, TruncatedNormal,  # n
                        Uniform, monte_carlo, sample_cases, sweep)
 __all__ += ["EnsembleResult", "LogUniform", "Normal", "TruncatedNormal", "Uniform",
             "monte_carlo", "sample_cases", "sweep"]
+
+# Linear analysis (docs/analysis.md).
+from .analysis import LinearModel, linearize  # noqa: E402
+__all__ += ["LinearModel", "linearize"]

@@ -1,6 +1,7 @@
 // Diagrams, loading/saving, compiled models and simulate(). simulate() releases the GIL, so
 // threads run simulations concurrently; on the main thread it still notices Ctrl-C (every ~5 ms
 // it takes the GIL and runs Python's signal handlers) and stops with blocksim.Interrupted.
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@
 #include "blocksim/describe.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/linearize.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/simulator.hpp"
 
@@ -210,6 +212,35 @@ void bind_diagram(py::module_& m) {
       "simulate_model",
       [](const Model& model, py::dict options) { return run(model, sim_options_from(options)); },
       py::arg("model"), py::arg("options"));
+  m.def(
+      "linearize",
+      [](const Diagram& d, const std::vector<std::string>& inputs,
+         const std::vector<std::string>& outputs, py::dict options, bool at_start) {
+        const Model model(d);
+        LinearModel lm;
+        run_watched(sim_options_from(options), [&](const SimOptions& o) {
+          lm = linearize(model, inputs, outputs, o, at_start);
+        });
+        auto matrix = [](const std::vector<double>& v, std::size_t rows, std::size_t cols) {
+          py::array_t<double> a({rows, cols});
+          std::copy(v.begin(), v.end(), a.mutable_data());
+          return a;
+        };
+        const std::size_t n = lm.states.size(), mi = lm.inputs.size(), p = lm.outputs.size();
+        py::dict out;
+        out["A"] = matrix(lm.A, n, n);
+        out["B"] = matrix(lm.B, n, mi);
+        out["C"] = matrix(lm.C, p, n);
+        out["D"] = matrix(lm.D, p, mi);
+        out["states"] = lm.states;
+        out["inputs"] = lm.inputs;
+        out["outputs"] = lm.outputs;
+        out["t"] = lm.t;
+        out["x"] = lm.x;
+        return out;
+      },
+      py::arg("diagram"), py::arg("inputs"), py::arg("outputs"), py::arg("options"),
+      py::arg("at_start"), "-> dict of A, B, C, D (NumPy), names, t, x (blocksim/linearize.hpp)");
   m.def(
       "load_file",
       [](const std::string& path, py::dict overrides, bool allow_plugins) {

@@ -1,0 +1,131 @@
+// linearize() (blocksim/linearize.hpp) against closed forms: the paper's DC-motor plant and PI
+// loop (transfer functions at points of the imaginary axis), a Saturation in and out of its
+// limit, the brake's quadratic pressure map (its slope at the operating point); refusals.
+#include "blocksim/linearize.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <complex>
+
+#include "blocksim/diagram.hpp"
+#include "blocksim/errors.hpp"
+#include "test_support.hpp"
+
+using namespace blocksim;
+using cd = std::complex<double>;
+
+namespace {
+
+constexpr double J = 3.2284e-6, b = 3.5077e-6, L = 2.75e-6, R = 4.0, K = 0.0274;
+const std::vector<double> kDen = {J * L, J* R + b* L, b* R + K* K, 0.0};
+
+// C (sI - A)^-1 B + D of a single-input single-output linear model.
+cd frequency_response(const LinearModel& lm, cd s) {
+  const int n = static_cast<int>(lm.states.size());
+  Eigen::MatrixXcd M = Eigen::MatrixXcd::Identity(n, n) * s;
+  Eigen::VectorXcd B(n), C(n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) M(i, j) -= lm.A[i * n + j];
+    B(i) = lm.B[i];
+    C(i) = lm.C[i];
+  }
+  const Eigen::VectorXcd x = M.partialPivLu().solve(B);
+  return C.cwiseProduct(x).sum() + cd(lm.D[0]);
+}
+
+cd plant(cd s) { return K / (s * ((J * s + b) * (L * s + R) + K * K)); }
+
+SimOptions options() {
+  SimOptions o;
+  o.t_end = 0.01;
+  return o;
+}
+
+}  // namespace
+
+TEST(Linearize, TheDcMotorPlantIsItsTransferFunction) {
+  Diagram d;
+  d.add("Constant", "u", {{"value", 0.0}});
+  d.add("TransferFunction", "motor", {{"num", {K}}, {"den", kDen}});
+  d.connect("u.y", "motor.u");
+  const LinearModel lm = linearize(Model(d), {"u.y"}, {"motor.y"}, options(), true);
+  ASSERT_EQ(lm.states.size(), 3u);
+  EXPECT_EQ(lm.states[0], "motor[0]");
+  EXPECT_EQ(lm.inputs, std::vector<std::string>{"u.y"});
+  for (double w : {1.0, 30.0, 188.3, 1e4, 1e6}) {
+    const cd s(0.0, w), g = frequency_response(lm, s);
+    EXPECT_LT(std::abs(g - plant(s)), 1e-9 * std::abs(plant(s))) << "w = " << w;
+  }
+}
+
+TEST(Linearize, ThePiLoopFromItsReferenceIsTheClosedLoop) {
+  const double kp = 17, ki = 200;
+  Diagram d;
+  d.add("Step", "ref", {{"time", 0.0}});
+  d.add("PID", "pid", {{"kp", kp}, {"ki", ki}});
+  d.add("TransferFunction", "motor", {{"num", {K}}, {"den", kDen}});
+  d.connect("ref.y", "pid.r");
+  d.connect("motor.y", "pid.y");
+  d.connect("pid.u", "motor.u");
+  // At a point of the run (the loop is linear: the same anywhere).
+  const LinearModel lm = linearize(Model(d), {"ref.y"}, {"motor.y"}, options());
+  EXPECT_EQ(lm.t, 0.01);
+  for (double w : {0.5, 50.0, 188.3, 3e3}) {
+    const cd s(0.0, w), open = (kp + ki / s) * plant(s), closed = open / (1.0 + open);
+    EXPECT_LT(std::abs(frequency_response(lm, s) - closed), 1e-8 * std::abs(closed)) << w;
+  }
+}
+
+TEST(Linearize, ASaturationPassesInsideItsLimitsAndBlocksOutside) {
+  for (double u0 : {0.5, 2.0, -3.0}) {
+    Diagram d;
+    d.add("Constant", "c", {{"value", u0}});
+    d.add("Saturation", "sat", {{"lower", -1.0}, {"upper", 1.0}});
+    d.add("Gain", "k", {{"k", 3.0}});
+    d.connect("c.y", "sat.u");
+    d.connect("sat.y", "k.u");
+    const LinearModel lm = linearize(Model(d), {"c.y"}, {"k.y", "sat.y"}, options(), true);
+    ASSERT_EQ(lm.D.size(), 2u);
+    const double inside = std::fabs(u0) < 1 ? 1.0 : 0.0;
+    EXPECT_DOUBLE_EQ(lm.D[0], 3.0 * inside) << u0;
+    EXPECT_DOUBLE_EQ(lm.D[1], inside) << u0;
+  }
+}
+
+TEST(Linearize, TheBrakePressureMapGivesItsSlopeAtTheOperatingPoint) {
+  // Eq. (24); the actuator rests at 3.08382 (p = 0, on the clamp) and holds 4 MPa at x0.
+  const double fa = 1.374, fb = -5.138, fc = 2.778;
+  const double x0 = (-fb + std::sqrt(fb * fb - 4 * fa * (fc - 4))) / (2 * fa);
+  Diagram d;
+  d.add("Constant", "position", {{"value", x0}});
+  d.add("QuadraticMap", "pressure", {{"a", fa}, {"b", fb}, {"c", fc}, {"lower", 0.0}});
+  d.connect("position.y", "pressure.x");
+  const LinearModel lm = linearize(Model(d), {"position.y"}, {"pressure.y"}, options(), true);
+  EXPECT_NEAR(lm.D[0], 2 * fa * x0 + fb, 1e-12);
+  // At rest the map sits on its clamp (p = 0): no slope.
+  Diagram rest;
+  rest.add("Constant", "position", {{"value", 3.0}});
+  rest.add("QuadraticMap", "pressure", {{"a", fa}, {"b", fb}, {"c", fc}, {"lower", 0.0}});
+  rest.connect("position.y", "pressure.x");
+  EXPECT_EQ(linearize(Model(rest), {"position.y"}, {"pressure.y"}, options(), true).D[0], 0.0);
+}
+
+TEST(Linearize, DelaysAndUnknownSignalsAreRefusedClearly) {
+  Diagram d;
+  d.add("Step", "u", {{"time", 0.0}});
+  d.add("TransportDelay", "delay", {{"delay", 0.2}});
+  d.add("Integrator", "x");
+  d.connect("u.y", "delay.u");
+  d.connect("delay.y", "x.u");
+  const Model m(d);
+  EXPECT_THROW_MSG(linearize(m, {"u.y"}, {"x.y"}, options()), DiagramError,
+                   "block \"delay\" (TransportDelay) delays its input", "Pade");
+  Diagram e;
+  e.add("Step", "u", {{"time", 0.0}});
+  e.add("Integrator", "x");
+  e.connect("u.y", "x.u");
+  EXPECT_THROW_MSG(linearize(Model(e), {"u.y"}, {"x.z"}, options()), DiagramError,
+                   "linearize: output \"x.z\" is no signal", "did you mean \"x.y\"?");
+}
