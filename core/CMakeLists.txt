@@ -12,6 +12,9 @@ add_library(blocksim SHARED
   src/model.cpp
   src/cvode_integrator.cpp
   src/simulator.cpp
+  src/run_state.cpp
+  src/linearize.cpp
+  src/trim.cpp
   src/model_eval.cpp
   src/output_log.cpp
   src/event_instant.cpp
@@ -27,6 +30,8 @@ add_library(blocksim SHARED
   src/rebind.cpp
   src/jacobian_structure.cpp
   src/jacobian.cpp
+  src/read_file.cpp
+  src/snapshot.cpp
 )
 add_library(blocksim::blocksim ALIAS blocksim)
 target_include_directories(blocksim PUBLIC
@@ -41,7 +46,7 @@ target_link_libraries(blocksim
 set_target_properties(blocksim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 include(GNUInstallDirs)
-add_executable(blocksim_cli cli/main.cpp)
+add_executable(blocksim_cli cli/main.cpp cli/analysis_commands.cpp)
 set_target_properties(blocksim_cli PROPERTIES OUTPUT_NAME blocksim)
 target_link_libraries(blocksim_cli PRIVATE blocksim CLI11::CLI11 blocksim_warnings)
 set_target_properties(blocksim_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")

@@ -8,11 +8,13 @@ pybind11_add_module(_core
   src/json_convert.cpp
   src/bind_errors.cpp
   src/bind_result.cpp
+  src/bind_snapshot.cpp
   src/bind_block.cpp
   src/bind_diagram.cpp
   src/bind_design.cpp
   src/bind_registry.cpp
-  src/bind_ensemble.cpp)
+  src/bind_ensemble.cpp
+  src/bind_analysis.cpp)
 target_link_libraries(_core PRIVATE blocksim blocksim_design blocksim_ensemble blocksim_warnings)
 # pybind11's own headers trip -Wshadow; keep our warnings on our code only.
 target_compile_options(_core PRIVATE -Wno-shadow)

@@ -1,6 +1,7 @@
 #include "blocksim/blocks/delay_line.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace blocksim {
 
@@ -95,6 +96,37 @@ void DelayLine::prune(double t_keep) {
   const auto w = static_cast<std::ptrdiff_t>(drop) * width_;
   v_.erase(v_.begin(), v_.begin() + w);
   s_.erase(s_.begin(), s_.begin() + w);
+}
+
+void DelayLine::save(std::vector<double>& out) const {
+  out.push_back(width_);
+  out.push_back(exact_slopes_ ? 1.0 : 0.0);
+  out.push_back(static_cast<double>(t_.size()));
+  out.insert(out.end(), t_.begin(), t_.end());
+  out.insert(out.end(), v_.begin(), v_.end());
+  out.insert(out.end(), s_.begin(), s_.end());
+}
+
+bool DelayLine::restore(const double* data, std::size_t n, std::size_t& pos) {
+  if (n - pos < 3 || data[pos] != width_) return false;
+  const double exact = data[pos + 1], count = data[pos + 2];
+  const auto w = static_cast<std::size_t>(width_);
+  const double room = double(n - pos - 3) / double(1 + 2 * w);
+  if ((exact != 0.0 && exact != 1.0) || !(count >= 0 && count <= room) ||
+      count != std::floor(count))
+    return false;
+  const auto points = static_cast<std::size_t>(count);
+  const double* p = data + pos + 3;
+  for (std::size_t i = 0; i < points * (1 + 2 * w); ++i)
+    if (!std::isfinite(p[i])) return false;
+  for (std::size_t i = 1; i < points; ++i)
+    if (p[i] < p[i - 1]) return false;
+  exact_slopes_ = exact == 1.0;
+  t_.assign(p, p + points);
+  v_.assign(p + points, p + points * (1 + w));
+  s_.assign(p + points * (1 + w), p + points * (1 + 2 * w));
+  pos += 3 + points * (1 + 2 * w);
+  return true;
 }
 
 }  // namespace blocksim

@@ -1,5 +1,7 @@
 #include "blocksim/blocks/output_predictor.hpp"
 
+#include <cmath>
+
 #include "blocksim/blocks/delay_line.hpp"
 #include "support.hpp"
 
@@ -11,6 +13,18 @@ enum Input { kY = 0, kU = 1, kYDot = 2 };
 struct PredictorWork : Work {
   DelayLine line{2};  // y_m, y_m' with exact slopes y_m', y_m''
   double t0 = 0.0;
+
+  bool save(std::vector<double>& out) const override {  // [line..., t0]
+    line.save(out);
+    out.push_back(t0);
+    return true;
+  }
+  bool restore(const double* data, std::size_t n) override {
+    std::size_t pos = 0;
+    if (!line.restore(data, n, pos) || pos + 1 != n || !std::isfinite(data[pos])) return false;
+    t0 = data[pos];
+    return true;
+  }
 };
 
 }  // namespace

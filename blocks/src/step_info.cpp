@@ -42,6 +42,28 @@ struct StepInfoWork : Work {
   double t_last = -kInfinity;       // time of the latest sample
   Sampled cur;                      // extremes over the samples at times <= t_last
   Sampled prev;                     // ... at times < t_last (for output times inside a step)
+
+  static constexpr std::size_t kSaved = 14;
+  bool save(std::vector<double>& out) const override {
+    out.insert(out.end(), {double(has_first), first_u, first_t, t_last});
+    for (const Sampled* s : {&cur, &prev})
+      out.insert(out.end(), {double(s->any), s->hi_u, s->hi_t, s->lo_u, s->lo_t});
+    return true;
+  }
+  bool restore(const double* d, std::size_t n) override {
+    if (n != kSaved || std::isnan(d[3]) || d[3] == kInfinity) return false;
+    for (std::size_t i = 0; i < n; ++i)
+      if (i != 3 && !std::isfinite(d[i])) return false;
+    has_first = d[0] != 0.0;
+    first_u = d[1];
+    first_t = d[2];
+    t_last = d[3];
+    for (Sampled* s : {&cur, &prev}) {
+      const double* p = d + (s == &cur ? 4 : 9);
+      *s = {p[0] != 0.0, p[1], p[2], p[3], p[4]};
+    }
+    return true;
+  }
 };
 
 ParamCheck open_unit() {

@@ -15,6 +15,29 @@ struct DelayWork : Work {
   std::deque<double> jumps;      // input jump times not yet released at the output
   double released = -kInfinity;  // the last jump released
   double t0 = 0.0;
+
+  // [line..., number of jumps, jumps..., released, t0]
+  bool save(std::vector<double>& out) const override {
+    line.save(out);
+    out.push_back(static_cast<double>(jumps.size()));
+    out.insert(out.end(), jumps.begin(), jumps.end());
+    out.push_back(released);
+    out.push_back(t0);
+    return true;
+  }
+  bool restore(const double* data, std::size_t n) override {
+    std::size_t pos = 0;
+    if (!line.restore(data, n, pos) || pos == n) return false;
+    const double count = data[pos++];
+    if (!(count >= 0 && count == std::floor(count) && count + 2 == double(n - pos))) return false;
+    const auto k = static_cast<std::size_t>(count);
+    for (std::size_t i = 0; i < k; ++i)
+      if (!std::isfinite(data[pos + i])) return false;
+    jumps.assign(data + pos, data + pos + k);
+    released = data[pos + k];
+    t0 = data[pos + k + 1];
+    return !std::isnan(released) && released < kInfinity && std::isfinite(t0);
+  }
 };
 
 }  // namespace

@@ -1,12 +1,15 @@
 // The blocksim command-line tool.
 //   blocksim run FILE [--set NAME=VALUE]... [--sim SETTING=VALUE]... [--t-end T] [--timeout S]
 //                     [--out results.csv|.json] [--log SIG]... [--allow-plugins]
+//                     [--save-state STATE.json] [--initial-state STATE.json] [--x0 BLOCK=V]...
 //   blocksim validate FILE...
 //   blocksim describe [TYPE] [--markdown] [--json-schema] [--simulation]
 //   blocksim graph FILE
 //   blocksim stepinfo FILE --signal S --final F [--t-step T] [--derivative S] [--json]
 //   blocksim identify FILE --signal S --final F [--t-step T] [--dead-time T] [--fit-delay]
 //   blocksim deovershoot FILE --reference REF --output S [--output-derivative S] --out NEW.json
+//   blocksim linearize FILE --input SIG... --output SIG... [--open SIG]... [--at T] [--pade N]
+//   blocksim trim FILE [--target SIG=VALUE]... [--free SIG]... [--save-state STATE.json]
 //   blocksim sweep FILE [--set NAME=VALUES]... [--sample NAME=DIST --n N] [--cases CSV] [--out T]
 // Exit codes: 0 ok, 1 simulation failure (partial results still written), 2 invalid input,
 // 130 interrupted by Ctrl-C (SIGINT) during `run` or `sweep` (partial results still written).
@@ -18,11 +21,13 @@
 #include <fstream>
 #include <iostream>
 
+#include "analysis_commands.hpp"
 #include "blocksim/describe.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
 #include "blocksim/plugin.hpp"
 #include "blocksim/simulator.hpp"
+#include "blocksim/snapshot.hpp"
 #include "cli_common.hpp"
 #include "design_commands.hpp"  // design/cli: stepinfo, identify, deovershoot
 #include "sweep_command.hpp"    // ensemble/cli: sweep
@@ -61,23 +66,64 @@ void write_partial(const SolverError& e, const std::string& out, const char* bef
                e.partial_result()->t.size(), before, out.c_str());
 }
 
+struct RunArgs {
+  std::string file, out, save_state, initial_state;
+  std::vector<std::string> sets, x0;
+  Json settings;
+  bool quiet = false, allow_plugins = false;
+};
+
+// "--x0 motor=[0,1]" or "--x0 lag=0.5": a block's whole initial state vector.
+std::vector<std::pair<std::string, std::vector<double>>> parse_x0(
+    const std::vector<std::string>& items) {
+  std::vector<std::pair<std::string, std::vector<double>>> out;
+  for (const auto& s : items) {
+    const Override o = parse_override(s);
+    const Json values = o.value.is_array() ? o.value : Json::array({o.value});
+    std::vector<double> v;
+    for (const auto& e : values)
+      if (e.is_number()) v.push_back(e.get<double>());
+    if (v.empty() || v.size() != values.size() || o.target.empty())
+      throw ParamError(
+          "--x0", "expected BLOCK=VALUE or BLOCK=[V1,V2,...], got \"" + s.substr(0, 60) + "\"");
+    out.emplace_back(o.target, std::move(v));
+  }
+  return out;
+}
+
+// Writes the run's final state for --save-state (after a success or an interruption).
+void save_state(const Result* r, const std::string& path) {
+  if (path.empty() || !r || !r->final_state) return;
+  save_snapshot(*r->final_state, path);
+  std::fprintf(stderr, "saved the state at t = %.17g to %s\n", r->final_state->t, path.c_str());
+}
+
 // The diagram's settings, then --sim SETTING=VALUE, read and checked by the settings' table
-// like the "simulation" object of the file.
-int run(const std::string& file, const std::vector<std::string>& sets, const Json& settings,
-        const std::string& out, bool quiet, bool allow_plugins) {
+// like the "simulation" object of the file. --initial-state starts at the snapshot's time.
+int run(const RunArgs& a) {
+  const std::string& file = a.file;
+  const std::string& out = a.out;
   LoadOptions load;
-  load.overrides = parse_overrides(sets);
-  if (allow_plugins) load.plugins = PluginPolicy::Allow;
+  load.overrides = parse_overrides(a.sets);
+  if (a.allow_plugins) load.plugins = PluginPolicy::Allow;
   DiagramFile df = load_diagram_file(file, load);
-  df.options = sim_options_from_json(settings, df.options);
+  df.options = sim_options_from_json(a.settings, df.options);
+  if (!a.initial_state.empty()) {
+    auto snap = std::make_shared<const Snapshot>(load_snapshot(a.initial_state));
+    if (df.model) check_snapshot_fits(*snap, *df.model);  // before the times it implies
+    df.options.t_start = snap->t;
+    df.options.initial_state = std::move(snap);
+  }
+  df.options.x0 = parse_x0(a.x0);
   check_sim_options(df.options);
-  if (!quiet) df.options.progress = progress_bar(df.options.t_start, df.options.t_end);
+  if (!a.quiet) df.options.progress = progress_bar(df.options.t_start, df.options.t_end);
   df.options.interrupt = [] { return g_interrupted != 0; };
   catch_sigint();
   try {
     const Result r = df.model ? simulate(*df.model, df.options) : simulate(df.diagram, df.options);
     if (!out.empty()) r.write(out);
-    if (!quiet)
+    save_state(&r, a.save_state);
+    if (!a.quiet)
       std::fprintf(
           stderr, "%s: t = [%g, %g], %zu samples, %ld steps, %ld RHS evaluations, %ld events%s%s\n",
           file.c_str(), df.options.t_start, df.options.t_end, r.t.size(), r.stats.steps,
@@ -87,6 +133,7 @@ int run(const std::string& file, const std::vector<std::string>& sets, const Jso
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "\n%s\n", e.what());  // "interrupted at t = ..."
     write_partial(e, out, "interruption");
+    save_state(e.partial_result().get(), a.save_state);
     return kInterrupted;
   } catch (const SolverError& e) {
     std::fprintf(stderr, "\nsimulation failed: %s\n", e.what());
@@ -106,22 +153,27 @@ int main(int argc, char** argv) {
   std::string file, out;
   std::vector<std::string> sets, sims, log, files;
   double t_end = 0, timeout = 0;
-  bool quiet = false;
+  RunArgs run_args;
   auto* run_cmd = app.add_subcommand("run", "simulate a diagram file");
-  run_cmd->add_option("file", file, "diagram (.json)")->required();
-  run_cmd->add_option("--set", sets,
+  run_cmd->add_option("file", run_args.file, "diagram (.json)")->required();
+  run_cmd->add_option("--set", run_args.sets,
                       "override: NAME=VALUE (diagram parameter) or BLOCK.PARAM=VALUE");
   run_cmd->add_option("--sim", sims,
                       "simulation setting: SETTING=VALUE (blocksim describe --simulation)");
   run_cmd->add_option("--t-end", t_end, "final time (overrides the diagram's)");
   run_cmd->add_option("--timeout", timeout,
                       "wall-clock budget in seconds, 0: none (overrides the diagram's)");
-  run_cmd->add_option("--out", out, "write results: .csv or .json");
+  run_cmd->add_option("--out", run_args.out, "write results: .csv or .json");
   run_cmd->add_option("--log", log, "signals to log (\"block.port\" or \"block\")");
-  run_cmd->add_flag("-q,--quiet", quiet, "no progress or summary");
-  bool allow_plugins = false;
-  run_cmd->add_flag("--allow-plugins", allow_plugins,
+  run_cmd->add_flag("-q,--quiet", run_args.quiet, "no progress or summary");
+  run_cmd->add_flag("--allow-plugins", run_args.allow_plugins,
                     "load the plugin libraries the diagram lists (they run code: trust them)");
+  run_cmd->add_option("--save-state", run_args.save_state,
+                      "write the final state (a snapshot, JSON) to continue from later");
+  run_cmd->add_option("--initial-state", run_args.initial_state,
+                      "start from a snapshot (--save-state), at its time");
+  run_cmd->add_option("--x0", run_args.x0,
+                      "initial states of a block: BLOCK=VALUE or BLOCK=[V1,V2,...] (repeatable)");
 
   auto* validate_cmd = app.add_subcommand("validate", "check diagram files without running them");
   validate_cmd->add_option("files", files, "diagrams (.json)")->required();
@@ -140,6 +192,7 @@ int main(int argc, char** argv) {
   graph_cmd->add_option("file", file, "diagram (.json)")->required();
 
   const auto run_design_command = add_design_commands(app);
+  const auto run_analysis_command = add_analysis_commands(app);
   const auto run_sweep_command = add_sweep_command(app);
 
   try {
@@ -156,7 +209,8 @@ int main(int argc, char** argv) {
       if (run_cmd->count("--t-end")) settings["t_end"] = t_end;
       if (run_cmd->count("--timeout")) settings["timeout"] = timeout;
       if (!log.empty()) settings["log"] = log;
-      return run(file, sets, settings, out, quiet, allow_plugins);
+      run_args.settings = settings;
+      return run(run_args);
     }
     if (*validate_cmd) {
       int status = kOk;
@@ -197,6 +251,7 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (const int code = run_design_command(); code >= 0) return code;
+    if (const int code = run_analysis_command(); code >= 0) return code;
     if (const int code = run_sweep_command(); code >= 0) return code;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

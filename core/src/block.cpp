@@ -32,6 +32,8 @@ void Block::on_sample_hit(int, EventContext&) const {}
 void Block::initialize(EventContext&) const {}
 void Block::on_step_accepted(const Context&, Work&) const {}
 std::unique_ptr<Work> Block::make_work() const { return nullptr; }
+bool Work::save(std::vector<double>&) const { return false; }
+bool Work::restore(const double*, std::size_t) { return false; }
 void Block::calc_partials(const Context&, double*) const {}
 
 std::vector<Partial> Block::jacobian_pattern() const {

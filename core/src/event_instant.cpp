@@ -95,6 +95,17 @@ void EventInstant::start(double t0) {
   handle_time_events(t0);
 }
 
+void EventInstant::resume(double t0, const Snapshot& snap) {
+  ev_.set_frame(t0, ev_.x.data());
+  for (auto& c : samples_) c.k = snap.blocks[c.block].clocks[c.sample];
+  ev_.eval_outputs(true);
+  handle_time_events(t0);
+}
+
+void EventInstant::save_clocks(std::vector<BlockSnapshot>& blocks) const {
+  for (const auto& c : samples_) blocks[c.block].clocks[c.sample] = c.k;
+}
+
 // --- Time events and sample hits ---
 
 double EventInstant::sample_time(const SampleClock& c) const {

@@ -19,6 +19,7 @@
 
 #include "blocksim/result.hpp"
 #include "blocksim/sim_options.hpp"
+#include "blocksim/snapshot.hpp"
 #include "cvode_integrator.hpp"
 #include "model_eval.hpp"
 
@@ -31,6 +32,13 @@ class EventInstant {
   // The instant t0: initialises every block (in evaluation order, with its inputs available),
   // finds each sample clock's first hit at or after t0 and runs the events due at t0.
   void start(double t0);
+
+  // The instant t0 of a run continued from a snapshot: the sample clocks where it left them
+  // (blocks, states and works are restored by the caller; nothing is initialised again), then
+  // the events due at t0, if any are.
+  void resume(double t0, const Snapshot& snap);
+  // The next hit of each sample clock into blocks[b].clocks (sized by the caller).
+  void save_clocks(std::vector<BlockSnapshot>& blocks) const;
 
   // Everything that happens at instant t (state in the frame, outputs evaluated). `roots`: the
   // integrator that stopped at a root, or nullptr. Returns true when anything ran.

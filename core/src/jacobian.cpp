@@ -234,7 +234,13 @@ bool JacobianAssembler::run_segments() {
         out[term.dst] += partials_[term.value] * tangent_[term.src];
       }
     }
-    if (s.port >= 0 && inject_ >= s.dst && inject_ < s.dst + s.size)
+    if (s.port < 0) continue;
+    for (std::size_t i = 0; i < opened_.size(); ++i)
+      if (opened_[i] >= s.dst && opened_[i] < s.dst + s.size) {
+        driver_[i] = out[opened_[i]];
+        out[opened_[i]] = 0.0;
+      }
+    if (inject_ >= s.dst && inject_ < s.dst + s.size)
       out[inject_] += inject_amount_;  // an analysis point: readers see the signal perturbed
   }
   return true;

@@ -15,6 +15,7 @@
 // or loops side by side a handful of right-hand sides, not N.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "jacobian_structure.hpp"
@@ -47,7 +48,18 @@ class JacobianAssembler {
   bool prepare(double t, const double* x);
   bool direction(const double* state_seed, int inject, double amount);
   const double* derivative_tangent() const { return dtangent_.data(); }
-  double signal_tangent(int offset) const { return tangent_[offset]; }
+  double signal_tangent(int offset) const {
+    for (std::size_t i = 0; i < opened_.size(); ++i)
+      if (opened_[i] == offset) return driver_[i];
+    return tangent_[offset];
+  }
+  // Loop openings (linearisation): the tangents of these signal elements are cut, so that their
+  // readers see only what direction() injects there; signal_tangent() of one gives its
+  // driver's tangent, before the cut.
+  void open(std::vector<int> offsets) {
+    opened_ = std::move(offsets);
+    driver_.assign(opened_.size(), 0.0);
+  }
 
  private:
   // One term of the tangent pass: out[dst] += partials_[value] * tangent_[src]; out is the
@@ -92,7 +104,9 @@ class JacobianAssembler {
   std::vector<double> scratch_, saved_;
   const double* base_f_ = nullptr;  // f(t, x) of the current evaluation
   bool all_outputs_ = false;
-  int inject_ = -1;  // a signal offset a direction perturbs, -1: none
+  std::vector<int> opened_;     // signal offsets cut by open()
+  std::vector<double> driver_;  // their drivers' tangents in the last direction
+  int inject_ = -1;             // a signal offset a direction perturbs, -1: none
   double inject_amount_ = 0.0;
   bool prepare_values(double t, const double* fx);  // outputs evaluated: base f, partials
 };

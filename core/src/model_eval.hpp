@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "blocksim/model.hpp"
@@ -44,7 +45,14 @@ class ModelEval {
   // integrated reads (measurements, displays, logged-only signals) wait for accepted points.
   bool eval_rhs_outputs() { return eval_some(rhs_eval_); }
   // Step k of the schedule alone (the start initialises blocks between steps).
-  void eval_output_step(std::size_t k) { run_one(eval_[k]); }
+  void eval_output_step(std::size_t k) {
+    run_one(eval_[k]);
+    if (!held_.empty()) apply_holds(eval_[k]);
+  }
+  // Signal elements (offsets) held at values whatever their drivers compute, from now on
+  // (trim's free inputs): readers see the held value. Not for runs (checked by no one in the
+  // right-hand side but one test per evaluation).
+  void hold(std::vector<std::pair<int, double>> values) { held_ = std::move(values); }
   bool eval_root_outputs() { return eval_some(root_eval_); }
 
   // dx/dt at the frame (outputs evaluated). 0, or 1 for a non-finite derivative (noted).
@@ -73,6 +81,7 @@ class ModelEval {
   EventContext event_context(int b) { return EventContext(&frame, &slots_[b], &changed); }
   const Context& context(int b) const { return contexts_[b]; }
   Work& work(int b) const { return *work_[b]; }
+  Work* work_or_null(int b) const { return work_[b]; }
 
   // Runs f (an event handler of block b), naming the block in any error it throws.
   template <class F>
@@ -138,7 +147,20 @@ class ModelEval {
       rethrow_naming(e.flat);
     }
   }
+  void apply_holds(const EvalStep& e) {
+    for (const auto& [offset, value] : held_) {
+      double* y = frame.signals + offset;
+      if (y >= e.y && y < e.y + e.width) *y = value;
+    }
+  }
   void run(const std::vector<EvalStep>& steps) {
+    if (!held_.empty()) {  // the slow path: the holds after each step
+      for (const EvalStep& e : steps) {
+        run_one(e);
+        apply_holds(e);
+      }
+      return;
+    }
     const EvalStep* current = nullptr;
     try {  // free unless something throws: no work per block beyond remembering which one
       for (const EvalStep& e : steps) {
@@ -184,6 +206,7 @@ class ModelEval {
   std::vector<EvalStep> eval_, rhs_eval_, root_eval_;  // all, for the RHS, for the roots
   std::vector<LinearTerm> lin_;
   std::vector<DerivStep> derivs_;
+  std::vector<std::pair<int, double>> held_;
 };
 
 }  // namespace blocksim::sim

@@ -14,13 +14,13 @@ The engine is the same C++ library as the `blocksim` command; this package is a 
 """
 from . import _core
 from ._core import (Block, Context, DiagramError, Error, Interrupted, Model, ParamError,
-                    Result, SolverError, block_params, block_types, describe, json_schema,
+                    Result, Snapshot, SolverError, block_params, block_types, describe, json_schema,
                     load_plugin)
 from .diagram import Diagram, load
 from . import results as _results  # adds Result.plot / to_pandas / _repr_html_
 
 __all__ = ["Block", "Context", "Diagram", "DiagramError", "Error", "Interrupted", "Model",
-           "ParamError", "Result", "SolverError", "block_params", "block_types", "describe", "json_schema",
+           "ParamError", "Result", "Snapshot", "SolverError", "block_params", "block_types", "describe", "json_schema",
            "load", "load_plugin"]
 __version__ = "0.1.0"
 
@@ -37,5 +37,5 @@ __all__ += ["EnsembleResult", "LogUniform", "Normal", "TruncatedNormal", "Unifor
             "monte_carlo", "sample_cases", "sweep"]
 
 # Linear analysis (docs/analysis.md).
-from .analysis import LinearModel, linearize  # noqa: E402
-__all__ += ["LinearModel", "linearize"]
+from .analysis import LinearModel, TrimResult, linearize, trim  # noqa: E402
+__all__ += ["LinearModel", "TrimResult", "linearize", "trim"]

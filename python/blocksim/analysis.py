@@ -1,7 +1,9 @@
-"""Linear analysis of diagrams: linearize() around a point of a run (docs/analysis.md)."""
+"""Control analysis of diagrams (docs/analysis.md): operating points by trim(), linear models
+by linearize() around them or around any point of a run."""
 from __future__ import annotations
 
-from typing import Any, NamedTuple, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Mapping, NamedTuple, Sequence
 
 import numpy as np
 
@@ -21,25 +23,74 @@ class LinearModel(NamedTuple):
     x: np.ndarray
 
 
-def linearize(diagram, inputs: Sequence[str], outputs: Sequence[str], t: float | None = None,
-              *, as_statespace: bool | None = None, **settings: Any):
-    """Linearise ``diagram`` between signals: ``inputs`` ("block.port", opened as analysis
-    points: a perturbation is added to the signal, which every reader sees) and ``outputs``.
+@dataclass
+class TrimResult:
+    """An operating point found by trim(): ``ok`` when every equation holds to the tolerance,
+    else ``unmet`` names those that do not (with their residuals)."""
+    ok: bool
+    message: str
+    iterations: int
+    states: list[str]
+    x: np.ndarray
+    free: dict[str, float]
+    equations: list[str]
+    residuals: np.ndarray
+    unmet: list[str]
+    residual: float  # the largest scaled residual
+    operating_point: _core.Snapshot = field(repr=False)
 
-    ``t=None`` linearises at the start, after the blocks' initialisation (modes set from the
-    initial states); a time runs the diagram to ``t`` first and linearises there. Other keywords
-    are simulation settings. Exact for blocks with partial derivatives (every built-in block),
-    difference quotients for others; modes and discrete states are held at the point's; a
-    TransportDelay is refused (replace it by a Pade TransferFunction for the analysis).
+    def __repr__(self) -> str:
+        head = f"TrimResult({'ok' if self.ok else 'FAILED'}: {self.message}, " \
+               f"{self.iterations} iterations, largest scaled residual {self.residual:.3g})"
+        lines = [head] + [f"  {s} = {v:.12g}" for s, v in zip(self.states, self.x)]
+        lines += [f"  {k} = {v:.12g} (free)" for k, v in self.free.items()]
+        lines += [f"  not met: {u}" for u in self.unmet]
+        return "\n".join(lines)
+
+
+def _point_settings(at: Any, settings: dict[str, Any]) -> bool:
+    """Adds what ``at`` means to the settings; True when the point is a start instant."""
+    if at is None:
+        return True
+    if isinstance(at, TrimResult):
+        at = at.operating_point
+    if isinstance(at, _core.Snapshot):
+        settings["initial_state"] = at
+        return True
+    if isinstance(at, (int, float)) and not isinstance(at, bool):
+        settings["t_end"] = float(at)
+        return False
+    raise TypeError("at is a time, a Snapshot (Result.final_state) or a TrimResult, "
+                    f"not {type(at).__name__}")
+
+
+def linearize(diagram, inputs: Sequence[str], outputs: Sequence[str], t: float | None = None,
+              *, at: Any = None, open: Sequence[str] = (), pade: int = 0,
+              as_statespace: bool | None = None, **settings: Any):
+    """Linearise ``diagram`` between signals: ``inputs`` ("block.port", analysis points: a
+    perturbation is added to the signal, which every reader sees) and ``outputs``.
+
+    The point: ``at`` (or ``t``) None is the start, after the blocks' initialisation (modes
+    set from the initial states); a time runs the diagram to it first; a Snapshot
+    (``r.final_state``) or a TrimResult is that state. ``open`` lists signals cut for the
+    analysis (loop openings): readers see only the injected perturbation, and as an output the
+    signal gives its driver's value, so ``linearize(d, ["pid.u"], ["pid.u"], open=["pid.u"])``
+    is the loop transfer -C(s)P(s). A TransportDelay is refused unless ``pade=N`` replaces it
+    by a Pade approximation of order N. Other keywords are simulation settings. Exact for
+    blocks with partial derivatives (every built-in block), difference quotients for others;
+    modes and discrete states are held at the point's.
 
     Returns a ``control.StateSpace`` with the names (``.`` becomes ``_``: python-control
     reserves it) when python-control is installed (or ``as_statespace=True``), else (or with
     ``as_statespace=False``) a ``LinearModel`` of NumPy arrays.
     """
-    if isinstance(inputs, str) or isinstance(outputs, str):
-        raise TypeError("inputs and outputs are lists of signal names, e.g. ['pid.u']")
-    d, opts = diagram._run_setup(t_end=t, **settings)
-    raw = _core.linearize(d, list(inputs), list(outputs), opts, t is None)
+    if isinstance(inputs, str) or isinstance(outputs, str) or isinstance(open, str):
+        raise TypeError("inputs, outputs and open are lists of signal names, e.g. ['pid.u']")
+    if t is not None and at is not None:
+        raise TypeError("give the point as at= (t= is the same)")
+    at_start = _point_settings(t if at is None else at, settings)
+    d, opts = diagram._run_setup(**settings)
+    raw = _core.linearize(d, list(inputs), list(outputs), opts, at_start, list(open), pade)
     lm = LinearModel(raw["A"], raw["B"], raw["C"], raw["D"], raw["states"], raw["inputs"],
                      raw["outputs"], raw["t"], np.asarray(raw["x"]))
     if as_statespace is False:
@@ -54,3 +105,27 @@ def linearize(diagram, inputs: Sequence[str], outputs: Sequence[str], t: float |
         return [n.replace(".", "_") for n in names] or None
     return control.ss(lm.A, lm.B, lm.C, lm.D, states=labels(lm.states), inputs=labels(lm.inputs),
                       outputs=labels(lm.outputs))
+
+
+def trim(diagram, targets: Mapping[str, float] | None = None, free: Sequence[str] = (), *,
+         tolerance: float = 1e-10, max_iterations: int = 100, **settings: Any) -> TrimResult:
+    """Find an operating point: states where every derivative vanishes and the ``targets``
+    ({"block.port": value}) hold, with the ``free`` signals ("block.port") as further unknowns
+    (held at trial values, their drivers ignored: the loop is open there while trimming).
+
+    Starts from the initial states (``x0={...}`` or ``initial_state=`` set others) at
+    ``t_start``, after the start instant; damped Gauss-Newton with a line search, each equation
+    scaled by the size of its terms, converged when each is within ``tolerance``. An
+    unreachable target is no exception: the result has ``ok`` False and ``unmet`` lists the
+    equations that do not hold. ``operating_point`` is a Snapshot: simulate from it with
+    ``initial_state=``, or linearise there with ``at=``.
+    """
+    if isinstance(free, str):
+        raise TypeError("free is a list of signal names, e.g. ['pid.u']")
+    d, opts = diagram._run_setup(**settings)
+    raw = _core.trim(d, [(k, float(v)) for k, v in (targets or {}).items()], list(free), opts,
+                     tolerance, max_iterations)
+    return TrimResult(raw["ok"], raw["message"], raw["iterations"], raw["states"],
+                      np.asarray(raw["x"]), dict(zip(raw["free"], raw["u"])), raw["equations"],
+                      np.asarray(raw["residuals"]), raw["unmet"], raw["residual"],
+                      raw["operating_point"])

@@ -87,7 +87,9 @@ class Diagram:
         ``t_end`` and ``dt`` (the output step, also ``dt=`` by keyword) are shortcuts; every
         other keyword is a simulation setting, listed below from the engine's table (the same
         settings as the "simulation" object of a diagram file). ``params`` overrides diagram
-        parameters ("Kp") or block parameters ("pid.kp") for this run.
+        parameters ("Kp") or block parameters ("pid.kp") for this run. ``initial_state`` (a
+        Snapshot such as ``r.final_state``, or the path of a saved one) continues a run from it,
+        at its time; ``x0={"block": [...]}`` sets blocks' initial continuous states.
 
         Raises ParamError (a ValueError) for a bad setting, SolverError (with ``.result``, the
         partial result) when the run fails or its timeout is spent, and Interrupted (a
@@ -111,6 +113,11 @@ class Diagram:
         if "dt" in options:
             options["output_step"] = options.pop("dt")
         opts.update(options)
+        state = opts.get("initial_state")
+        if isinstance(state, (str, os.PathLike)):
+            opts["initial_state"] = state = _core.Snapshot.load(os.fspath(state))
+        if isinstance(state, _core.Snapshot) and "t_start" not in options:
+            opts["t_start"] = state.t  # a continuation starts where its snapshot was taken
         diagram = self._d
         if params:
             diagram = self._with_overrides(params)._d

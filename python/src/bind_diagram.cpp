@@ -12,9 +12,9 @@
 #include "blocksim/describe.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
-#include "blocksim/linearize.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/simulator.hpp"
+#include "blocksim/snapshot.hpp"
 
 namespace blocksim::python {
 namespace {
@@ -67,10 +67,45 @@ struct SignalWatch {
 
 // Simulation settings from keyword arguments: every value that cannot be a setting is a
 // ParamError naming it (a ValueError), like the values the settings parser rejects.
+// x0={"motor": [0, 1], "lag": 0.5}: each block's whole initial state vector.
+std::vector<std::pair<std::string, std::vector<double>>> x0_from(py::handle value) {
+  if (!py::isinstance<py::dict>(value))
+    throw ParamError("x0", "expected a dict {block: value or sequence of values}");
+  std::vector<std::pair<std::string, std::vector<double>>> out;
+  for (auto item : py::reinterpret_borrow<py::dict>(value)) {
+    const std::string name = py::str(item.first).cast<std::string>();
+    const Json v = to_json(item.second);
+    std::vector<double> values;
+    for (const Json& e : v.is_array() ? v : Json::array({v})) {
+      if (!e.is_number())
+        throw ParamError("x0", "block \"" + name + "\": expected numbers, got " + e.dump());
+      values.push_back(e.get<double>());
+    }
+    out.emplace_back(name, std::move(values));
+  }
+  return out;
+}
+
 SimOptions sim_options_from(const py::dict& options) {
   Json j = Json::object();
+  std::shared_ptr<const Snapshot> initial_state;
+  std::vector<std::pair<std::string, std::vector<double>>> x0;
   for (auto item : options) {
     const std::string key = py::str(item.first).cast<std::string>();
+    if (key == "initial_state") {
+      if (!item.second.is_none()) {
+        if (!py::isinstance<Snapshot>(item.second))
+          throw ParamError(key,
+                           "expected a blocksim.Snapshot (Result.final_state, "
+                           "Snapshot.load(path))");
+        initial_state = item.second.cast<std::shared_ptr<Snapshot>>();
+      }
+      continue;
+    }
+    if (key == "x0") {
+      if (!item.second.is_none()) x0 = x0_from(item.second);
+      continue;
+    }
     try {
       j[key] = to_json(item.second);
     } catch (py::error_already_set& e) {
@@ -84,6 +119,8 @@ SimOptions sim_options_from(const py::dict& options) {
     }
   }
   SimOptions o = sim_options_from_json(j);
+  o.initial_state = std::move(initial_state);
+  o.x0 = std::move(x0);
   check_sim_options(o);
   return o;
 }
@@ -212,35 +249,6 @@ void bind_diagram(py::module_& m) {
       "simulate_model",
       [](const Model& model, py::dict options) { return run(model, sim_options_from(options)); },
       py::arg("model"), py::arg("options"));
-  m.def(
-      "linearize",
-      [](const Diagram& d, const std::vector<std::string>& inputs,
-         const std::vector<std::string>& outputs, py::dict options, bool at_start) {
-        const Model model(d);
-        LinearModel lm;
-        run_watched(sim_options_from(options), [&](const SimOptions& o) {
-          lm = linearize(model, inputs, outputs, o, at_start);
-        });
-        auto matrix = [](const std::vector<double>& v, std::size_t rows, std::size_t cols) {
-          py::array_t<double> a({rows, cols});
-          std::copy(v.begin(), v.end(), a.mutable_data());
-          return a;
-        };
-        const std::size_t n = lm.states.size(), mi = lm.inputs.size(), p = lm.outputs.size();
-        py::dict out;
-        out["A"] = matrix(lm.A, n, n);
-        out["B"] = matrix(lm.B, n, mi);
-        out["C"] = matrix(lm.C, p, n);
-        out["D"] = matrix(lm.D, p, mi);
-        out["states"] = lm.states;
-        out["inputs"] = lm.inputs;
-        out["outputs"] = lm.outputs;
-        out["t"] = lm.t;
-        out["x"] = lm.x;
-        return out;
-      },
-      py::arg("diagram"), py::arg("inputs"), py::arg("outputs"), py::arg("options"),
-      py::arg("at_start"), "-> dict of A, B, C, D (NumPy), names, t, x (blocksim/linearize.hpp)");
   m.def(
       "load_file",
       [](const std::string& path, py::dict overrides, bool allow_plugins) {

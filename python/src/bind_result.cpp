@@ -4,6 +4,7 @@
 
 #include "bindings.hpp"
 #include "blocksim/result.hpp"
+#include "blocksim/snapshot.hpp"
 
 namespace blocksim::python {
 namespace {
@@ -79,6 +80,9 @@ void bind_result(py::module_& m) {
             return out;
           },
           "events as (t, block, what)")
+      .def_readonly("final_state", &Result::final_state,
+                    "the run's complete state where it ended (a Snapshot: continue with "
+                    "simulate(..., initial_state=r.final_state)); None when the run failed")
       .def_readonly("ok", &Result::ok, "False when the run failed (the data is partial)")
       .def_readonly("error", &Result::error, "the failure's message when not ok")
       .def("at", &Result::at, py::arg("name"), py::arg("t"), py::arg("k") = 0,

@@ -17,7 +17,8 @@ Json to_json(py::handle value);
 py::object from_json(const Json& value);
 
 // Simulation settings from keyword arguments, as in the "simulation" JSON: a value that cannot be
-// a setting is a ParamError naming it.
+// a setting is a ParamError naming it. Two keys are not settings: "initial_state" (a Snapshot)
+// and "x0" ({block: value or sequence}).
 SimOptions sim_options_from(const py::dict& options);
 // Calls body(options) with the GIL released; on the main thread Ctrl-C stops the runs it makes
 // (blocksim.Interrupted), as in simulate().
@@ -42,10 +43,12 @@ inline P parse_options(const ParamTable<P>& table, const py::dict& options,
 
 void bind_errors(py::module_& m);
 void bind_result(py::module_& m);
+void bind_snapshot(py::module_& m);
 void bind_block(py::module_& m);
 void bind_diagram(py::module_& m);
 void bind_design(py::module_& m);
 void bind_registry(py::module_& m);
 void bind_ensemble(py::module_& m);
+void bind_analysis(py::module_& m);
 
 }  // namespace blocksim::python

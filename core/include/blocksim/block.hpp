@@ -123,6 +123,11 @@ class Block {
   // Called with the inputs evaluated, like calc_output; a mode (e.g. a Saturation's) selects
   // the branch, as it does for the outputs.
   virtual void calc_partials(const Context& ctx, double* values) const;
+  // Linearisation of blocks that read the past: T > 0 for a pure delay, every output element
+  // k being input element k at t - T (blocksim::linearize replaces it by a Pade approximation
+  // of a chosen order); -1 for another kind of history, which has no such approximation
+  // (refused); 0, the default, for blocks whose partials tell everything.
+  virtual double linearization_delay() const { return 0.0; }
 
   // --- Behaviour, called by the engine ---
   // y = output `port`, of width outputs()[port].width.

@@ -4,6 +4,7 @@
 // slots in the flat model), so reading an input is an offset into one contiguous signal buffer.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace blocksim {
@@ -13,6 +14,13 @@ namespace blocksim {
 class Work {
  public:
   virtual ~Work() = default;
+  // Snapshots (blocksim/snapshot.hpp) keep a work as a flat list of numbers. save() appends
+  // them to `out` and returns true; the default returns false: the work cannot be saved, and a
+  // snapshot of a run with the block says so when used. restore() reads back what save() wrote
+  // (it may come from a file: check the count and the values) and returns false when it is not
+  // such data.
+  virtual bool save(std::vector<double>& out) const;
+  virtual bool restore(const double* data, std::size_t n);
 };
 
 // The state of one run at one instant. Laid out by the simulator.

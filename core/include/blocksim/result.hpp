@@ -3,10 +3,13 @@
 #pragma once
 
 #include <iosfwd>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace blocksim {
+
+struct Snapshot;
 
 struct SolverStats {
   long steps = 0;
@@ -60,6 +63,9 @@ class Result {
   std::string error;  // the message when !ok; the data is what was logged before the failure
   std::string linear_solver;  // Newton's: "dense", "band (upper U, lower L)", "sparse (KLU, ...)"
   std::string jacobian;       // how its Jacobian was formed: "assembled (...)" or CVODE's
+  // The run's complete state where it ended (also when interrupted: at the last accepted point),
+  // to continue from (SimOptions::initial_state) or save; null when the run failed.
+  std::shared_ptr<const Snapshot> final_state;
 
   bool has(const std::string& name) const;
   const Series& get(const std::string& name) const;  // throws DiagramError with a hint

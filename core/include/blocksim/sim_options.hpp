@@ -4,12 +4,16 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "blocksim/params.hpp"
 
 namespace blocksim {
+
+struct Snapshot;
 
 enum class Method { Bdf, Adams };
 // The linear solver of the Newton iteration. Auto chooses by size and fill (the rule is in the
@@ -54,6 +58,12 @@ struct SimOptions {
   std::function<bool()> interrupt;
   // Called after every solver return with the current time (e.g. for a progress bar).
   std::function<void(double)> progress;
+  // The run continues from this snapshot (blocksim/snapshot.hpp; Result::final_state), at its
+  // time: t_start must equal it (front ends set it). It must fit the model (same structure).
+  std::shared_ptr<const Snapshot> initial_state;
+  // Initial continuous states by block path ("motor", "loop/pid"), over the blocks' own (or
+  // the snapshot's): each block's full state vector.
+  std::vector<std::pair<std::string, std::vector<double>>> x0;
 };
 
 // The settings' table: name, kind, unit, meaning and accepted range of each.

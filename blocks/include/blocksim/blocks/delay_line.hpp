@@ -29,6 +29,11 @@ class DelayLine {
   void left_value(double tj, double* out) const;
   // Drops points older than t_keep, keeping the two before it that interpolation still needs.
   void prune(double t_keep);
+  // Snapshots: appends [width, exact slopes, n, t..., values..., slopes...] to `out`; restore
+  // reads that from data[pos...], advances pos, and returns false on anything else (a
+  // different width, a count that does not fit, times that decrease, non-finite values).
+  void save(std::vector<double>& out) const;
+  bool restore(const double* data, std::size_t n, std::size_t& pos);
 
  private:
   double slope_at(std::size_t i, int k) const;

@@ -41,6 +41,8 @@ class OutputPredictor : public Block {
 
   void calc_output(const Context& ctx, int port, double* y) const override;
   void calc_partials(const Context& ctx, double* values) const override;
+  // Its delayed model m(t - delay) is a history of its own states, not of an input.
+  double linearization_delay() const override { return p_.delay > 0 ? -1.0 : 0.0; }
   void calc_derivatives(const Context& ctx, double* dx) const override;
   void on_step_accepted(const Context& ctx, Work& work) const override;
   std::unique_ptr<Work> make_work() const override;

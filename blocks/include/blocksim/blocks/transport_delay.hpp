@@ -36,6 +36,7 @@ class TransportDelay : public Block {
 
   void calc_output(const Context& ctx, int port, double* y) const override;
   void calc_partials(const Context& ctx, double* values) const override;
+  double linearization_delay() const override { return p_.delay; }
   double next_time_event(const Context& ctx) const override;
   void on_time_event(EventContext& ctx) const override;
   void on_step_accepted(const Context& ctx, Work& work) const override;

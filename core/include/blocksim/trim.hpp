@@ -1,0 +1,56 @@
+// Trim: an operating point of a diagram, where every derivative vanishes and chosen outputs
+// hit targets (as Simulink's trim / findop):
+//     find x (every continuous state) and u (the free signals)
+//     such that dx/dt = f(t0, x, u) = 0 and y_i(t0, x, u) = target_i,
+// at t0 = options.t_start after the start instant (modes set from the trial states). A free
+// signal "block.port" is held at a trial value whatever its driver computes, so its loop is
+// open while trimming. A damped Gauss-Newton iteration with a backtracking line search on the
+// residual, each equation scaled by the size of its terms, from the initial states (or
+// options.x0, or options.initial_state) and the free signals' values there; the step is the
+// minimum-norm least-squares one, so unknowns that no equation determines keep their starting
+// values and redundant equations are fine. The Jacobian is the linearisation's [A B; C D],
+// exact for blocks with partials. Dense: for models up to a few thousand states.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "blocksim/model.hpp"
+#include "blocksim/sim_options.hpp"
+#include "blocksim/snapshot.hpp"
+
+namespace blocksim {
+
+struct TrimOptions {
+  std::vector<std::pair<std::string, double>> targets;  // signal "block.port" -> value
+  std::vector<std::string> free;                        // signals whose values are unknowns
+  double tolerance = 1e-10;  // on every equation, relative to the size of its terms
+  int max_iterations = 100;
+};
+
+struct TrimResult {
+  bool ok = false;
+  std::string message;  // what happened: converged, or why not
+  int iterations = 0;
+  std::vector<std::string> states;  // "block" or "block[i]"
+  std::vector<double> x;
+  std::vector<std::string> free;  // the free signals' elements
+  std::vector<double> u;
+  // One per equation: "d(block[i])/dt = 0", then "block.port = value".
+  std::vector<std::string> equations;
+  std::vector<double> residuals;   // unscaled
+  std::vector<std::string> unmet;  // the equations beyond the tolerance (when !ok)
+  double residual = 0.0;           // the largest scaled residual
+  // The state at the point (the start instant at x): simulate from it with
+  // SimOptions::initial_state (the free signals are then computed by their drivers again).
+  std::shared_ptr<const Snapshot> operating_point;
+};
+
+// Throws DiagramError for unknown signals and transport delays (an equilibrium passes a delay's
+// input through: trim a variant without it); ParamError for bad options. A target that cannot
+// be reached is no exception: ok is false and `unmet` names the equations.
+TrimResult trim(const Model& model, const TrimOptions& trim, const SimOptions& options);
+
+}  // namespace blocksim
