@@ -705,7 +705,10 @@ DiagramFile finish(std::shared_ptr<const Json> source, const std::string& origin
   out.unchecked = session.unchecked;
   if (problems.empty() && out.unchecked.empty()) {
     try {
-      out.model = std::make_shared<const Model>(out.diagram);  // unconnected inputs, loops
+      if (session.options.algebraic_loops)
+        out.options.algebraic_loops = *session.options.algebraic_loops;
+      // Unconnected inputs, algebraic loops.
+      out.model = std::make_shared<const Model>(out.diagram, model_options(out.options));
       check_log(*out.model, doc, out.options.log, origin, problems);
     } catch (const Error& e) {
       problems.push_back(origin + ": " + e.what());

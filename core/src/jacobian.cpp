@@ -45,6 +45,7 @@ JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol, bo
   }
   partials_.assign(static_cast<std::size_t>(std::max(values, 1)), 0.0);
   build_segments(patterns);
+  build_loops();
   build_pattern(patterns);
 
   std::vector<int> colour = colour_columns(pattern_, num_colours_);
@@ -79,11 +80,12 @@ int JacobianAssembler::source_index(const FlatBlock& fb, int wrt_port, int wrt_i
 // derivatives), each providing block's entries as terms.
 void JacobianAssembler::build_segments(const std::vector<std::vector<Partial>>& patterns) {
   const Model& m = ev_.model();
-  auto add = [&](int b, int port, int dst, int size) {
+  auto add = [&](int b, int port, int dst, int size, int loop) {
     const FlatBlock& fb = m.blocks()[b];
     Segment s{b,   port, partial_offset_[b] < 0 && !patterns[b].empty(),
               dst, size, static_cast<int>(terms_.size()),
               0};
+    s.loop = loop;
     if (!s.numeric)
       for (std::size_t e = 0; e < patterns[b].size(); ++e) {
         const Partial& p = patterns[b][e];
@@ -97,10 +99,33 @@ void JacobianAssembler::build_segments(const std::vector<std::vector<Partial>>& 
   };
   for (const OutputEval& e : all_outputs_ ? m.schedule() : ev_.rhs_schedule()) {
     const FlatBlock& fb = m.blocks()[e.block];
-    add(e.block, e.port, fb.slots.output_offsets[e.port], fb.block->outputs()[e.port].width);
+    add(e.block, e.port, fb.slots.output_offsets[e.port], fb.block->outputs()[e.port].width,
+        e.loop);
   }
   for (int b : m.state_blocks())
-    add(b, -1, m.blocks()[b].slots.x_offset, m.blocks()[b].block->num_states());
+    add(b, -1, m.blocks()[b].slots.x_offset, m.blocks()[b].block->num_states(), -1);
+}
+
+// Each loop's run of segments (consecutive, as in the schedule) and its torn elements.
+void JacobianAssembler::build_loops() {
+  const Model& m = ev_.model();
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    const int loop = segments_[i].loop;
+    if (loop < 0 || (i > 0 && segments_[i - 1].loop == loop)) continue;
+    LoopTangents g;
+    g.begin = static_cast<int>(i);
+    g.end = g.begin;
+    while (g.end < static_cast<int>(segments_.size()) && segments_[g.end].loop == loop) ++g.end;
+    for (int t : m.loops()[loop].tears)
+      for (int k = 0; k < m.signals()[t].width; ++k) g.tears.push_back(m.signals()[t].offset + k);
+    const auto n = static_cast<Eigen::Index>(g.tears.size());
+    g.a.resize(n, n);
+    g.b.resize(n);
+    g.dv.resize(n);
+    g.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(n);
+    segments_[i].group = static_cast<int>(groups_.size());
+    groups_.push_back(std::move(g));
+  }
 }
 
 // The states each output element depends on, along the evaluation order (a stamp per row
@@ -113,7 +138,27 @@ void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& p
   std::vector<int> row_begin(static_cast<std::size_t>(n_), 0), row_end(row_begin);
   int row_id = 0;
   std::vector<int> order;
-  for (const Segment& s : segments_) {
+  // A loop's outputs each depend on everything the loop reads: the union of its rows (whose
+  // sources inside the loop were not all known when they were formed) replaces each of them.
+  auto merge_loop = [&](const LoopTangents& g, int first_dep) {
+    const int begin = static_cast<int>(deps.size());
+    for (int c = first_dep; c < begin; ++c)
+      if (stamp[deps[c]] != row_id) {
+        stamp[deps[c]] = row_id;
+        deps.push_back(deps[c]);
+      }
+    ++row_id;
+    const int end = static_cast<int>(deps.size());
+    for (int k = g.begin; k < g.end; ++k)
+      for (int i = 0; i < segments_[k].size; ++i) {
+        dep_begin[segments_[k].dst + i] = begin;
+        dep_end[segments_[k].dst + i] = end;
+      }
+  };
+  int loop_first_dep = 0;
+  for (std::size_t si = 0; si < segments_.size(); ++si) {
+    const Segment& s = segments_[si];
+    if (s.group >= 0) loop_first_dep = static_cast<int>(deps.size());
     const FlatBlock& fb = m.blocks()[s.block];
     const auto& pat = patterns[s.block];
     order.clear();  // this segment's entries by row
@@ -149,6 +194,11 @@ void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& p
         row_end[s.dst + k] = end;
       }
     }
+    const bool loop_ends =
+        s.loop >= 0 && (si + 1 == segments_.size() || segments_[si + 1].loop != s.loop);
+    if (loop_ends)
+      for (const LoopTangents& g : groups_)
+        if (g.end == static_cast<int>(si) + 1) merge_loop(g, loop_first_dep);
   }
   std::vector<int> row_start(static_cast<std::size_t>(n_) + 1, 0), cols;
   for (int i = 0; i < n_; ++i) {
@@ -223,21 +273,62 @@ int JacobianAssembler::evaluate(double t, const double* x, const double* fx, dou
 }
 
 bool JacobianAssembler::run_segments() {
-  for (const Segment& s : segments_) {
-    double* out = s.port < 0 ? dtangent_.data() : tangent_.data();
-    if (s.numeric) {
-      if (!numeric_segment(s, out)) return false;
-    } else {
-      std::fill(out + s.dst, out + s.dst + s.size, 0.0);
-      for (int k = s.term_begin; k < s.term_end; ++k) {
-        const Term& term = terms_[k];
-        out[term.dst] += partials_[term.value] * tangent_[term.src];
-      }
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    const Segment& s = segments_[i];
+    if (s.group < 0) {
+      if (!run_segment(s)) return false;
+      continue;
     }
-    if (s.port >= 0 && inject_ >= s.dst && inject_ < s.dst + s.size)
-      out[inject_] += inject_amount_;  // an analysis point: readers see the signal perturbed
+    LoopTangents& g = groups_[s.group];
+    if (!loop_tangents(g)) return false;
+    i = static_cast<std::size_t>(g.end) - 1;
   }
   return true;
+}
+
+bool JacobianAssembler::run_segment(const Segment& s) {
+  double* out = s.port < 0 ? dtangent_.data() : tangent_.data();
+  if (s.numeric) {
+    if (!numeric_segment(s, out)) return false;
+  } else {
+    std::fill(out + s.dst, out + s.dst + s.size, 0.0);
+    for (int k = s.term_begin; k < s.term_end; ++k) {
+      const Term& term = terms_[k];
+      out[term.dst] += partials_[term.value] * tangent_[term.src];
+    }
+  }
+  if (s.port >= 0 && inject_ >= s.dst && inject_ < s.dst + s.size)
+    out[inject_] += inject_amount_;  // an analysis point: readers see the signal perturbed
+  return true;
+}
+
+// The loop's segments once, from the torn elements' tangents as they are.
+bool JacobianAssembler::loop_pass(const LoopTangents& g) {
+  for (int k = g.begin; k < g.end; ++k)
+    if (!run_segment(segments_[k])) return false;
+  return true;
+}
+
+// The loop's tangents: b from a pass with the torn tangents 0, I - G_v column by column from
+// passes with one torn tangent set (to the size of b, which a numerically differentiated block
+// needs), then dv and a last pass. A seed the loop does not see (b = 0) costs one pass.
+bool JacobianAssembler::loop_tangents(LoopTangents& g) {
+  const auto n = static_cast<Eigen::Index>(g.tears.size());
+  for (int t : g.tears) tangent_[t] = 0.0;
+  if (!loop_pass(g)) return false;
+  for (Eigen::Index i = 0; i < n; ++i) g.b[i] = tangent_[g.tears[i]];
+  const double h = g.b.cwiseAbs().maxCoeff();
+  if (h == 0.0) return true;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = 0; i < n; ++i) tangent_[g.tears[i]] = i == j ? h : 0.0;
+    if (!loop_pass(g)) return false;
+    for (Eigen::Index i = 0; i < n; ++i)
+      g.a(i, j) = (i == j ? 1.0 : 0.0) - (tangent_[g.tears[i]] - g.b[i]) / h;
+  }
+  g.lu.compute(g.a);
+  g.dv = g.lu.solve(g.b);
+  for (Eigen::Index i = 0; i < n; ++i) tangent_[g.tears[i]] = g.dv[i];
+  return loop_pass(g);
 }
 
 // The block's change along its inputs' and states' tangents (already of difference-quotient

@@ -13,8 +13,14 @@
 // Cost per Jacobian: one evaluation of the outputs, each providing block's partials once, and
 // per colour one pass over the entries plus one call of each non-providing block: for a chain
 // or loops side by side a handful of right-hand sides, not N.
+//
+// Algebraic loops: a solved loop's tangents satisfy the loop's own linearisation, dv = G_v dv +
+// G_in din for its torn signals v (the implicit function theorem). One pass through the loop's
+// segments with dv = 0 gives b = G_in din, one per torn element gives G_v's columns, then
+// (I - G_v) dv = b is solved by a dense LU and a last pass fills the loop's other tangents.
 #pragma once
 
+#include <Eigen/Dense>
 #include <vector>
 
 #include "jacobian_structure.hpp"
@@ -62,10 +68,24 @@ class JacobianAssembler {
     bool numeric;   // differentiated by a difference quotient (no partials)
     int dst, size;  // rows: signal offset (outputs) or state offset (derivatives), count
     int term_begin, term_end;
+    int loop = -1;   // the algebraic loop (Model::loops()) it belongs to
+    int group = -1;  // the first segment of a loop: its index in groups_
+  };
+  // An algebraic loop's segments and the buffers of its tangent solve.
+  struct LoopTangents {
+    int begin, end;          // its segments
+    std::vector<int> tears;  // signal offsets of its torn elements
+    Eigen::MatrixXd a;       // I - G_v
+    Eigen::VectorXd b, dv;
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   };
   void build_segments(const std::vector<std::vector<Partial>>& patterns);
   void build_pattern(const std::vector<std::vector<Partial>>& patterns);
+  void build_loops();
   bool run_segments();  // false: a value is not finite (noted)
+  bool run_segment(const Segment& s);
+  bool loop_pass(const LoopTangents& g);
+  bool loop_tangents(LoopTangents& g);
   bool numeric_segment(const Segment& s, double* out);
   int source_index(const FlatBlock& fb, int wrt_port, int wrt_index) const;  // -1: none
 
@@ -78,6 +98,7 @@ class JacobianAssembler {
   int num_colours_ = 0, numeric_blocks_ = 0;
 
   std::vector<Segment> segments_;
+  std::vector<LoopTangents> groups_;
   std::vector<Term> terms_;
   std::vector<int> partial_offset_;  // per block: first value in partials_, -1 if none
   std::vector<int> partial_count_;   // per block: its number of values

@@ -11,6 +11,8 @@
 namespace blocksim {
 namespace {
 
+using Graph = std::vector<std::vector<std::pair<int, int>>>;  // node -> (successor, via input)
+
 struct FlatPort {
   int block;
   int port;
@@ -175,30 +177,167 @@ std::string in_name(const std::vector<FlatBlock>& blocks, int b, int p) {
   return blocks[b].path + "." + blocks[b].block->inputs()[p].name;
 }
 
+// Strongly connected components of the port graph by Tarjan's algorithm with an explicit stack
+// (models may have more blocks than the call stack has frames). comp[n] is n's component; a
+// component's number is below those of every component it is reached from.
+std::vector<int> strong_components(const Graph& succ, int& count) {
+  const int nn = static_cast<int>(succ.size());
+  std::vector<int> index(nn, -1), low(nn, 0), comp(nn, -1), stack;
+  std::vector<std::pair<int, std::size_t>> calls;  // (node, next successor to visit)
+  int next_index = 0;
+  count = 0;
+  auto visit = [&](int n) {
+    index[n] = low[n] = next_index++;
+    stack.push_back(n);
+    calls.push_back({n, 0});
+  };
+  for (int s = 0; s < nn; ++s) {
+    if (index[s] >= 0) continue;
+    visit(s);
+    while (!calls.empty()) {
+      const int v = calls.back().first;
+      const std::size_t i = calls.back().second++;
+      if (i < succ[v].size()) {
+        const int w = succ[v][i].first;
+        if (index[w] < 0)
+          visit(w);
+        else if (comp[w] < 0)  // on the stack
+          low[v] = std::min(low[v], index[w]);
+        continue;
+      }
+      calls.pop_back();
+      if (!calls.empty()) low[calls.back().first] = std::min(low[calls.back().first], low[v]);
+      if (low[v] != index[v]) continue;
+      int w;
+      do {
+        w = stack.back();
+        stack.pop_back();
+        comp[w] = count;
+      } while (w != v);
+      ++count;
+    }
+  }
+  return comp;
+}
+
+// For each node, one predecessor (from node, via input) that `keep(from, to)` accepts, or -1.
+template <class Keep>
+std::vector<std::pair<int, int>> predecessors(const Graph& succ, Keep keep) {
+  std::vector<std::pair<int, int>> pred(succ.size(), {-1, -1});
+  for (std::size_t n = 0; n < succ.size(); ++n)
+    for (auto [m, via] : succ[n])
+      if (keep(static_cast<int>(n), m)) pred[m] = {static_cast<int>(n), via};
+  return pred;
+}
+
+// A cycle found by walking predecessors from `start` until a node repeats (every node on the
+// way must have one), in signal-flow order: "a.y -> b.u -> b.y -> a.u -> a.y". `seen`: one
+// entry per node, all -1, left so.
+std::string describe_cycle(int start, const std::vector<std::pair<int, int>>& pred,
+                           const std::vector<SignalInfo>& signals,
+                           const std::vector<FlatBlock>& blocks, std::vector<int>& seen) {
+  std::vector<int> path;
+  int n = start;
+  while (seen[n] < 0) {
+    seen[n] = static_cast<int>(path.size());
+    path.push_back(n);
+    n = pred[n].first;
+  }
+  std::vector<int> cycle(path.begin() + seen[n], path.end());
+  for (int p : path) seen[p] = -1;
+  std::reverse(cycle.begin(), cycle.end());  // now in signal-flow order
+  std::string text;
+  for (std::size_t i = 0; i < cycle.size(); ++i) {
+    const int from = cycle[i], to = cycle[(i + 1) % cycle.size()];
+    const int via = pred[to].second;
+    text += signals[from].name + " -> " + in_name(blocks, signals[to].block, via) + " -> ";
+  }
+  return text + signals[cycle[0]].name;
+}
+
+DiagramError loop_error(const std::string& cycle) {
+  return DiagramError(
+      "algebraic loop: " + cycle,
+      "break the loop with a block whose output does not feed through "
+      "(Integrator, TransferFunction with more poles than zeros, UnitDelay, TransportDelay)");
+}
+
+// The evaluation order of one loop's nodes (a strongly connected component), choosing its tears
+// greedily: nodes go in Kahn's manner as their predecessors in the loop allow; when none can,
+// the remaining node with the most remaining successors is torn (its value assumed, so that
+// they may go on). Torn nodes go last, so that evaluating them recomputes what was assumed.
+// `indeg`: one entry per node, scratch.
+std::vector<int> order_loop(const std::vector<int>& nodes, const Graph& succ,
+                            const std::vector<int>& comp, std::vector<int>& indeg,
+                            std::vector<int>& tears) {
+  const int c = comp[nodes[0]];
+  for (int n : nodes) indeg[n] = 0;
+  for (int n : nodes)
+    for (auto [m, via] : succ[n])
+      if (comp[m] == c) ++indeg[m];
+  std::vector<int> order, ready;
+  auto release = [&](int n) {  // n's value is known from now on
+    indeg[n] = -1;
+    for (auto [m, via] : succ[n])
+      if (comp[m] == c && indeg[m] > 0 && --indeg[m] == 0) ready.push_back(m);
+  };
+  std::size_t placed = 0;
+  while (placed < nodes.size()) {
+    while (!ready.empty()) {
+      const int n = ready.back();
+      ready.pop_back();
+      order.push_back(n);
+      release(n);
+      ++placed;
+    }
+    if (placed == nodes.size()) break;
+    int best = -1, most = -1;
+    for (int n : nodes) {
+      if (indeg[n] <= 0) continue;
+      int out = 0;
+      for (auto [m, via] : succ[n]) out += comp[m] == c && indeg[m] > 0 ? 1 : 0;
+      if (out > most) best = n, most = out;
+    }
+    tears.push_back(best);
+    release(best);
+    ++placed;
+  }
+  for (int n : nodes) indeg[n] = -1;
+  order.insert(order.end(), tears.begin(), tears.end());
+  return order;
+}
+
 // Model::quiet_events for every block.
 std::vector<char> quiet_blocks(const std::vector<FlatBlock>& blocks,
                                const std::vector<OutputEval>& schedule, std::size_t num_signals,
                                const std::vector<std::vector<std::optional<FlatPort>>>& drivers,
-                               const std::vector<std::vector<int>>& node_of) {
+                               const std::vector<std::vector<int>>& node_of, bool loops) {
   const int nb = static_cast<int>(blocks.size());
   // Whether a signal reaches a block with continuous states or zero crossings: its readers'
   // dynamics, or through their feedthrough their outputs' reach (later in the schedule, so
-  // known when the schedule is walked backwards).
+  // known when the schedule is walked backwards; inside an algebraic loop not always, so with
+  // loops the walk is repeated until nothing changes).
   std::vector<std::vector<std::pair<int, int>>> readers(num_signals);  // (block, input)
   for (int b = 0; b < nb; ++b)
     for (std::size_t q = 0; q < drivers[b].size(); ++q)
       if (const auto& d = drivers[b][q]) readers[node_of[d->block][d->port]].push_back({b, int(q)});
   std::vector<char> reaches(num_signals, 0);
-  for (auto it = schedule.rbegin(); it != schedule.rend(); ++it) {
-    const int node = node_of[it->block][it->port];
-    for (auto [c, q] : readers[node]) {
-      const Block& blk = *blocks[c].block;
-      bool r = blk.num_states() > 0 || !blk.zero_crossings().empty();
-      for (std::size_t p = 0; !r && p < blk.outputs().size(); ++p) {
-        const auto& ft = blk.outputs()[p].feedthrough;
-        r = reaches[node_of[c][p]] && std::find(ft.begin(), ft.end(), q) != ft.end();
+  for (bool changed = true; changed; changed = changed && loops) {
+    changed = false;
+    for (auto it = schedule.rbegin(); it != schedule.rend(); ++it) {
+      const int node = node_of[it->block][it->port];
+      for (auto [c, q] : readers[node]) {
+        const Block& blk = *blocks[c].block;
+        bool r = blk.num_states() > 0 || !blk.zero_crossings().empty();
+        for (std::size_t p = 0; !r && p < blk.outputs().size(); ++p) {
+          const auto& ft = blk.outputs()[p].feedthrough;
+          r = reaches[node_of[c][p]] && std::find(ft.begin(), ft.end(), q) != ft.end();
+        }
+        if (r && !reaches[node]) {
+          reaches[node] = 1;
+          changed = true;
+        }
       }
-      if (r) reaches[node] = 1;
     }
   }
   std::vector<char> out(blocks.size(), 0);
@@ -213,7 +352,7 @@ std::vector<char> quiet_blocks(const std::vector<FlatBlock>& blocks,
 
 }  // namespace
 
-Model::Model(const Diagram& diagram) {
+Model::Model(const Diagram& diagram, const ModelOptions& options) {
   Flattener f(diagram);
   blocks_ = std::move(f.blocks);
   const int nb = static_cast<int>(blocks_.size());
@@ -278,7 +417,7 @@ Model::Model(const Diagram& diagram) {
   // Port-level dependency graph: node (A, r) -> (B, p) when B's output p feeds through from an
   // input driven by A.r. Kahn's algorithm gives the evaluation order.
   const int nn = static_cast<int>(signals_.size());
-  std::vector<std::vector<std::pair<int, int>>> succ(nn);  // (to node, via input of to-block)
+  Graph succ(nn);
   std::vector<int> indegree(nn, 0);
   for (int b = 0; b < nb; ++b) {
     const Block& blk = *blocks_[b].block;
@@ -308,38 +447,65 @@ Model::Model(const Diagram& diagram) {
   }
   build_indices();
   if (static_cast<int>(schedule_.size()) == nn) {
-    quiet_ = quiet_blocks(blocks_, schedule_, signals_.size(), f.drivers, node_of);
+    quiet_ = quiet_blocks(blocks_, schedule_, signals_.size(), f.drivers, node_of, false);
     return;
   }
 
-  // An algebraic loop: walk predecessors among the unscheduled nodes until one repeats.
-  std::vector<std::pair<int, int>> pred(nn, {-1, -1});  // (from node, via input)
-  for (int n = 0; n < nn; ++n)
-    if (indegree[n] > 0)
-      for (auto [m, via] : succ[n])
-        if (indegree[m] > 0) pred[m] = {n, via};
+  if (options.algebraic_loops == AlgebraicLoops::Solve) {
+    schedule_.clear();
+    schedule_with_loops(succ);
+    quiet_ = quiet_blocks(blocks_, schedule_, signals_.size(), f.drivers, node_of, true);
+    return;
+  }
+  // An algebraic loop: a cycle among the unscheduled nodes (each has an unscheduled predecessor).
   int start = 0;
   while (indegree[start] == 0) ++start;
-  std::vector<int> seen(nn, -1), path;
-  int n = start;
-  while (seen[n] < 0) {
-    seen[n] = static_cast<int>(path.size());
-    path.push_back(n);
-    n = pred[n].first;
+  std::vector<int> seen(nn, -1);
+  const auto pred =
+      predecessors(succ, [&](int n, int m) { return indegree[n] > 0 && indegree[m] > 0; });
+  throw loop_error(describe_cycle(start, pred, signals_, blocks_, seen));
+}
+
+// Kahn's order over the strongly connected components (Tarjan numbers them sinks first), each
+// loop's steps together as order_loop() chooses.
+void Model::schedule_with_loops(const Graph& succ) {
+  const int nn = static_cast<int>(succ.size());
+  int count = 0;
+  const std::vector<int> comp = strong_components(succ, count);
+  std::vector<int> comp_start(static_cast<std::size_t>(count) + 1, 0), members(nn);
+  for (int n = 0; n < nn; ++n) ++comp_start[comp[n] + 1];
+  for (int c = 0; c < count; ++c) comp_start[c + 1] += comp_start[c];
+  std::vector<int> next(comp_start.begin(), comp_start.end() - 1);
+  for (int n = 0; n < nn; ++n) members[next[comp[n]]++] = n;
+  const auto pred = predecessors(succ, [&](int n, int m) { return comp[n] == comp[m]; });
+  std::vector<int> scratch(nn, -1);
+  for (int c = count - 1; c >= 0; --c) {
+    const std::vector<int> nodes(members.begin() + comp_start[c],
+                                 members.begin() + comp_start[c + 1]);
+    const int n0 = nodes[0];
+    if (nodes.size() == 1 && pred[n0].first < 0) {  // no loop, not even through itself
+      schedule_.push_back({signals_[n0].block, signals_[n0].port});
+      continue;
+    }
+    AlgebraicLoop loop;
+    loop.first = static_cast<int>(schedule_.size());
+    loop.size = static_cast<int>(nodes.size());
+    const std::vector<int> steps = order_loop(nodes, succ, comp, scratch, loop.tears);
+    loop.path = describe_cycle(n0, pred, signals_, blocks_, scratch);
+    const int id = static_cast<int>(loops_.size());
+    for (int n : steps) schedule_.push_back({signals_[n].block, signals_[n].port, id});
+    loops_.push_back(std::move(loop));
   }
-  std::vector<int> cycle(path.begin() + seen[n], path.end());
-  std::reverse(cycle.begin(), cycle.end());  // now in signal-flow order
-  std::string text;
-  for (std::size_t i = 0; i < cycle.size(); ++i) {
-    const int from = cycle[i], to = cycle[(i + 1) % cycle.size()];
-    const int via = pred[to].second;
-    text += signals_[from].name + " -> " + in_name(blocks_, signals_[to].block, via) + " -> ";
-  }
-  text += signals_[cycle[0]].name;
-  throw DiagramError(
-      "algebraic loop: " + text,
-      "break the loop with a block whose output does not feed through "
-      "(Integrator, TransferFunction with more poles than zeros, UnitDelay, TransportDelay)");
+}
+
+void Model::check_loops_allowed(AlgebraicLoops setting) const {
+  if (setting == AlgebraicLoops::Error && !loops_.empty()) throw loop_error(loops_[0].path);
+}
+
+ModelOptions model_options(const SimOptions& options) {
+  ModelOptions m;
+  m.algebraic_loops = options.algebraic_loops;
+  return m;
 }
 
 const SignalInfo* Model::find_signal(const std::string& name) const {

@@ -36,11 +36,13 @@ ModelEval::ModelEval(const Model& m) : model_(m) {
     eval_.push_back({fb.block.get(), &contexts_[e.block], e.port,
                      signals.data() + fb.slots.output_offsets[e.port],
                      fb.block->outputs()[e.port].width, e.block});
+    eval_.back().loop = e.loop;
   }
   for (int b : m.state_blocks())
     derivs_.push_back({m.blocks()[b].block.get(), &contexts_[b], m.blocks()[b].slots.x_offset, b,
                        m.blocks()[b].block->num_states()});
   build_linear_terms();
+  build_loops();
   const auto rhs = needed_outputs(m, [](const Block& b) { return b.num_states() > 0; });
   const auto roots = needed_outputs(m, [](const Block& b) { return !b.zero_crossings().empty(); });
   for (std::size_t k = 0; k < eval_.size(); ++k) {
@@ -72,12 +74,53 @@ std::vector<char> ModelEval::needed_outputs(const Model& m,
     if (!uses(*fb.block)) continue;
     for (std::size_t q = 0; q < fb.block->inputs().size(); ++q) mark_input(fb, static_cast<int>(q));
   }
-  for (std::size_t k = sched.size(); k-- > 0;) {
-    if (!need[k]) continue;
+  auto mark_inputs_of = [&](std::size_t k) {
     const FlatBlock& fb = m.blocks()[sched[k].block];
     for (int q : fb.block->outputs()[sched[k].port].feedthrough) mark_input(fb, q);
+  };
+  for (std::size_t k = sched.size(); k-- > 0;) {
+    if (sched[k].loop < 0) {
+      if (need[k]) mark_inputs_of(k);
+      continue;
+    }
+    // A loop, met at its last step: needed whole when any step is (its steps read each other).
+    const AlgebraicLoop& loop = m.loops()[sched[k].loop];
+    const std::size_t first = static_cast<std::size_t>(loop.first);
+    const bool any =
+        std::any_of(need.begin() + first, need.begin() + k + 1, [](char c) { return c; });
+    for (std::size_t j = first; any && j <= k; ++j) need[j] = 1;
+    for (std::size_t j = first; any && j <= k; ++j) mark_inputs_of(j);
+    k = first;
   }
   return need;
+}
+
+// Each loop's steps copied (evaluated by its solver) and its first step marked in eval_; the
+// solver writes the torn values into the signal buffer.
+void ModelEval::build_loops() {
+  for (const AlgebraicLoop& loop : model_.loops()) {
+    const std::size_t first = static_cast<std::size_t>(loop.first);
+    std::vector<double*> tears;
+    for (int t : loop.tears) {
+      const SignalInfo& s = model_.signals()[t];
+      for (int i = 0; i < s.width; ++i) tears.push_back(signals.data() + s.offset + i);
+    }
+    std::vector<EvalStep> steps(eval_.begin() + first, eval_.begin() + first + loop.size);
+    loops_.push_back({first, std::move(steps), LoopSolver(std::move(tears))});
+    eval_[first].solves = true;
+  }
+}
+
+void ModelEval::loop_not_converged(int loop) const {
+  const LoopSolver& s = loops_[loop].solver;
+  throw SolverError("algebraic loop through " + model_.loops()[loop].path +
+                        " did not converge at t = " + fmt_time(frame.t) + " (residual " +
+                        fmt_num(s.residual()) + " after " + std::to_string(s.iterations()) +
+                        " Newton iterations)",
+                    "the loop may have no solution here: give its signals a better initial "
+                    "guess, or break it with a block that does not feed through (UnitDelay, "
+                    "TransportDelay, a TransferFunction with more poles than zeros)",
+                    frame.t);
 }
 
 std::vector<int> ModelEval::evaluation_order() const {
@@ -123,7 +166,7 @@ void ModelEval::build_linear_terms() {
 
 std::vector<OutputEval> ModelEval::rhs_schedule() const {
   std::vector<OutputEval> out;
-  for (const EvalStep& e : rhs_eval_) out.push_back({e.flat, e.port});
+  for (const EvalStep& e : rhs_eval_) out.push_back({e.flat, e.port, e.loop});
   return out;
 }
 
@@ -131,7 +174,12 @@ void ModelEval::outputs_not_finite(bool strict, const std::vector<EvalStep>& ste
   for (const EvalStep& e : steps)  // the first in evaluation order is the origin
     if (!all_finite(e.y, e.width)) {
       if (strict) nonfinite.clear();
-      nonfinite.note(block(e.flat), "output \"" + e.block->outputs()[e.port].name + "\"", frame.t);
+      nonfinite.note(
+          block(e.flat),
+          "output \"" + e.block->outputs()[e.port].name + "\"" +
+              (e.loop < 0 ? ""
+                          : " in the algebraic loop through " + model_.loops()[e.loop].path + ","),
+          frame.t);
       break;
     }
   if (strict) nonfinite.raise();

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "blocksim/model.hpp"
+#include "loop_solver.hpp"
 #include "run_guards.hpp"
 
 namespace blocksim::sim {
@@ -43,8 +44,20 @@ class ModelEval {
   // only those the zero-crossing functions read, for CVODE's root function. Outputs nothing
   // integrated reads (measurements, displays, logged-only signals) wait for accepted points.
   bool eval_rhs_outputs() { return eval_some(rhs_eval_); }
-  // Step k of the schedule alone (the start initialises blocks between steps).
-  void eval_output_step(std::size_t k) { run_one(eval_[k]); }
+  // Step k of the schedule alone (the start initialises blocks between steps); an algebraic
+  // loop is solved at its last step, when all its blocks are initialised.
+  void eval_output_step(std::size_t k) {
+    const EvalStep& e = eval_[k];
+    if (e.loop < 0) {
+      run_one(e);
+      return;
+    }
+    const LoopGroup& g = loops_[e.loop];
+    if (k + 1 == g.first + g.steps.size())
+      solve_loop(eval_[g.first]);
+    else
+      run_one(e);
+  }
   bool eval_root_outputs() { return eval_some(root_eval_); }
 
   // dx/dt at the frame (outputs evaluated). 0, or 1 for a non-finite derivative (noted).
@@ -106,6 +119,14 @@ class ModelEval {
     int flat;             // index in the model, for messages
     bool linear = false;  // evaluated from its terms lin_[lin_begin, lin_end) (Block::linear())
     int lin_begin = 0, lin_end = 0;
+    int loop = -1;        // the algebraic loop (Model::loops()) it belongs to
+    bool solves = false;  // the first step of a loop: the loop is solved here, all its steps
+  };
+  // An algebraic loop's steps (copies, none `solves`) and its iteration's buffers.
+  struct LoopGroup {
+    std::size_t first;  // its first step in eval_
+    std::vector<EvalStep> steps;
+    LoopSolver solver;
   };
   // out[dst] += value * (src >= 0 ? signals[src] : x[-src - 1]): a linear block's output or
   // derivatives from its constant partials.
@@ -139,19 +160,39 @@ class ModelEval {
     }
   }
   void run(const std::vector<EvalStep>& steps) {
-    const EvalStep* current = nullptr;
-    try {  // free unless something throws: no work per block beyond remembering which one
-      for (const EvalStep& e : steps) {
-        current = &e;
-        if (e.linear)
-          eval_linear(e.y, e.width, e.lin_begin, e.lin_end);
-        else
-          e.block->calc_output(*e.ctx, e.port, e.y);
-      }
-    } catch (...) {
-      rethrow_naming(current->flat);
+    const EvalStep* e = steps.data();
+    const EvalStep* last = e + steps.size();
+    while (e != last) {
+      e = run_plain(e, last);
+      if (e != last) e = solve_loop(*e);
     }
   }
+  // Steps from e up to the next that solves a loop (or last); returns where it stopped.
+  const EvalStep* run_plain(const EvalStep* e, const EvalStep* last) {
+    try {  // free unless something throws: no work per block beyond remembering which one
+      for (; e != last && !e->solves; ++e) {
+        if (e->linear)
+          eval_linear(e->y, e->width, e->lin_begin, e->lin_end);
+        else
+          e->block->calc_output(*e->ctx, e->port, e->y);
+      }
+    } catch (...) {
+      rethrow_naming(e->flat);
+    }
+    return e;
+  }
+  // The loop whose first step is e, solved; returns the step after its last. A loop that
+  // does not converge is a SolverError; a NaN is left in the buffer for the caller's check.
+  const EvalStep* solve_loop(const EvalStep& e) {
+    LoopGroup& g = loops_[e.loop];
+    const EvalStep* first = g.steps.data();
+    const EvalStep* last = first + g.steps.size();
+    const auto outcome = g.solver.solve([&] { run_plain(first, last); });
+    if (outcome == LoopSolver::Outcome::NotConverged) loop_not_converged(e.loop);
+    return &e + g.steps.size();
+  }
+  [[noreturn]] void loop_not_converged(int loop) const;
+  void build_loops();
   bool eval_some(const std::vector<EvalStep>& steps) {
     run(steps);
     for (const EvalStep& e : steps)
@@ -184,6 +225,7 @@ class ModelEval {
   std::vector<EvalStep> eval_, rhs_eval_, root_eval_;  // all, for the RHS, for the roots
   std::vector<LinearTerm> lin_;
   std::vector<DerivStep> derivs_;
+  std::vector<LoopGroup> loops_;
 };
 
 }  // namespace blocksim::sim

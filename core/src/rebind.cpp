@@ -22,7 +22,7 @@ Rebinder::Rebinder(DiagramFile base, std::vector<std::string> targets, const Reg
   if (!base_.model) throw DiagramError("the diagram to rebind was not compiled", "");
   if (extend_) {
     extend_(base_.diagram);
-    base_.model = std::make_shared<const Model>(base_.diagram);
+    base_.model = std::make_shared<const Model>(base_.diagram, model_options(base_.options));
   }
   std::set<std::string> seen, swept;
   for (const auto& t : targets_) {
@@ -94,7 +94,7 @@ Rebinder::Case Rebinder::bind(const std::vector<Json>& values) const {
     DiagramFile f = load_diagram_json(*base_.source, base_.origin, base_.base_dir, lo, registry_);
     if (extend_) {
       extend_(f.diagram);
-      f.model = std::make_shared<const Model>(f.diagram);
+      f.model = std::make_shared<const Model>(f.diagram, model_options(base_.options));
     }
     // The base's settings (which may differ from the file's: --sim, Python keywords), with the
     // settings that use a swept parameter as the document evaluates them now.
@@ -154,7 +154,7 @@ Rebinder::Case Rebinder::bind(const std::vector<Json>& values) const {
   if (auto m = base_.model->with_blocks(swaps)) return {m, base_.options, false};
   Diagram d = base_.diagram;  // the structure changes: compile this case's diagram
   for (const auto& [name, c] : changes) d.set_params(name, c, registry_);
-  return {std::make_shared<const Model>(d), base_.options, true};
+  return {std::make_shared<const Model>(d, model_options(base_.options)), base_.options, true};
 }
 
 }  // namespace blocksim

@@ -31,6 +31,13 @@ const ParamTable<SimOptions>& sim_option_table() {
                   "(dense and band only)",
                   {{"assembled", JacobianMethod::Assembled},
                    {"difference_quotient", JacobianMethod::DifferenceQuotient}})
+          .choice("algebraic_loops", &S::algebraic_loops,
+                  "outputs that feed through to each other in a cycle: error: refused when the "
+                  "model is compiled, naming the loop; solve: each loop is torn at a few signals "
+                  "and solved at every evaluation by a damped Newton iteration on their values "
+                  "(warm-started from the last solution; a loop that does not converge stops "
+                  "the run, naming its ports)",
+                  {{"error", AlgebraicLoops::Error}, {"solve", AlgebraicLoops::Solve}})
           .number("rtol", &S::rtol, "", "relative tolerance", check::open_interval(0, 1))
           .number("atol", &S::atol, "",
                   "absolute tolerance; 0 is a pure relative tolerance, which CVODE refuses once "

@@ -407,12 +407,19 @@ LinearModel Run::linear_model_here(const std::vector<std::string>& inputs,
   return lm;
 }
 
+// The settings, and that a model compiled to solve algebraic loops is not run with
+// algebraic_loops = "error" (which then behaves as if it had been compiled so).
+void check_run(const Model& model, const SimOptions& options) {
+  check_sim_options(options);
+  model.check_loops_allowed(options.algebraic_loops);
+}
+
 }  // namespace
 
 LinearModel linearize(const Model& model, const std::vector<std::string>& inputs,
                       const std::vector<std::string>& outputs, const SimOptions& options,
                       bool at_start) {
-  check_sim_options(options);
+  check_run(model, options);
   Run run(model, options);
   if (at_start)
     run.start_only();
@@ -422,14 +429,14 @@ LinearModel linearize(const Model& model, const std::vector<std::string>& inputs
 }
 
 JacobianAt jacobian_at(const Model& model, const SimOptions& options) {
-  check_sim_options(options);
+  check_run(model, options);
   Run run(model, options);
   run.run();
   return run.jacobian_here();
 }
 
 Result simulate(const Model& model, const SimOptions& options) {
-  check_sim_options(options);
+  check_run(model, options);
   std::unique_ptr<Run> run;
   try {
     run = std::make_unique<Run>(model, options);
@@ -454,7 +461,7 @@ Result simulate(const Model& model, const SimOptions& options) {
 }
 
 Result simulate(const Diagram& diagram, const SimOptions& options) {
-  const Model model(diagram);
+  const Model model(diagram, model_options(options));
   return simulate(model, options);
 }
 

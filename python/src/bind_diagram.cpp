@@ -191,7 +191,11 @@ void bind_diagram(py::module_& m) {
       .def("to_dot", &diagram_to_dot);
 
   py::class_<Model, std::shared_ptr<Model>>(m, "Model", "A diagram compiled to flat form.")
-      .def(py::init<const Diagram&>(), py::arg("diagram"))
+      .def(py::init([](const Diagram& d, py::dict options) {
+             return std::make_shared<Model>(d, model_options(sim_options_from(options)));
+           }),
+           py::arg("diagram"), py::arg("options") = py::dict(),
+           "options: the run's settings (algebraic_loops is the one compiling reads)")
       .def_property_readonly("num_states", &Model::num_states)
       .def("signals", [](const Model& mo) {
         std::vector<std::string> out;
@@ -203,7 +207,7 @@ void bind_diagram(py::module_& m) {
       "simulate",
       [](const Diagram& d, py::dict options) {
         SimOptions opt = sim_options_from(options);
-        const Model model(d);
+        const Model model(d, model_options(opt));
         return run(model, std::move(opt));
       },
       py::arg("diagram"), py::arg("options"),
@@ -216,7 +220,7 @@ void bind_diagram(py::module_& m) {
       "linearize",
       [](const Diagram& d, const std::vector<std::string>& inputs,
          const std::vector<std::string>& outputs, py::dict options, bool at_start) {
-        const Model model(d);
+        const Model model(d, model_options(sim_options_from(options)));
         LinearModel lm;
         run_watched(sim_options_from(options), [&](const SimOptions& o) {
           lm = linearize(model, inputs, outputs, o, at_start);

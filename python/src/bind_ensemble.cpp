@@ -114,14 +114,15 @@ void bind_ensemble(py::module_& m) {
         if (!doc.is_none()) {
           LoadOptions lo;
           lo.plugins = allow_plugins ? PluginPolicy::Allow : PluginPolicy::LoadedOnly;
+          lo.algebraic_loops = sim_options_from(options).algebraic_loops;  // compiling needs it
           f = load_diagram_json(to_json(doc), origin, base_dir, lo);
         } else if (diagram) {
           f.diagram = *diagram;
-          f.model = std::make_shared<const Model>(f.diagram);
         } else {
           throw ParamError("diagram", "give a diagram or its document");
         }
         f.options = sim_options_from(options);
+        if (!f.model) f.model = std::make_shared<const Model>(f.diagram, model_options(f.options));
         const CaseTable cases = table_from(names, rows);
         EnsembleSpec s;
         const Json j = to_json(spec);

@@ -16,6 +16,7 @@ SimOptions all_changed() {
   o.method = Method::Adams;
   o.linear_solver = LinearSolver::Band;
   o.jacobian = JacobianMethod::DifferenceQuotient;
+  o.algebraic_loops = AlgebraicLoops::Solve;
   o.rtol = 1e-9;
   o.atol = 1e-12;
   o.max_step = 0.1;

@@ -5,6 +5,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -42,6 +43,9 @@ struct LoadLimits {
 
 struct LoadOptions {
   std::vector<Override> overrides;
+  // Replaces the file's algebraic_loops setting, which compiling the model needs (the CLI's
+  // --sim algebraic_loops=...).
+  std::optional<AlgebraicLoops> algebraic_loops;
   PluginPolicy plugins = PluginPolicy::LoadedOnly;
   LoadLimits limits;
 };

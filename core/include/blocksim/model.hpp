@@ -2,6 +2,8 @@
 // continuous state sits in one vector, every output port in one signal buffer, each input is an
 // offset into its driver's slot, and outputs are evaluated in a port-level topological order over
 // direct-feedthrough edges. Immutable once built; any number of simulations may share one.
+// Outputs that feed through to each other in a cycle (an algebraic loop) are refused, or with
+// algebraic_loops = "solve" scheduled as a group that the evaluation solves (AlgebraicLoop).
 #pragma once
 
 #include <memory>
@@ -12,6 +14,7 @@
 
 #include "blocksim/block.hpp"
 #include "blocksim/context.hpp"
+#include "blocksim/sim_options.hpp"
 
 namespace blocksim {
 
@@ -36,16 +39,38 @@ struct SignalInfo {
 struct OutputEval {
   int block;
   int port;
+  int loop = -1;  // the AlgebraicLoop this step belongs to, -1: none
 };
+
+// A strongly connected component of the direct-feedthrough graph, solved at every evaluation:
+// its `size` steps are consecutive in the schedule, the torn signals last. Evaluating the steps
+// with the torn signals' values assumed recomputes those values; the loop is solved when the
+// recomputed values equal the assumed ones.
+struct AlgebraicLoop {
+  int first = 0, size = 0;  // its steps in the schedule
+  std::vector<int> tears;   // indices into signals(), in the order of its last steps
+  std::string path;         // a cycle through it, "a.y -> b.u -> b.y -> a.u -> a.y"
+};
+
+// What compilation decides that depends on the run's settings.
+struct ModelOptions {
+  AlgebraicLoops algebraic_loops = AlgebraicLoops::Error;
+};
+ModelOptions model_options(const SimOptions& options);
 
 class Model {
  public:
-  // Throws DiagramError for unconnected inputs and algebraic loops.
-  explicit Model(const Diagram& diagram);
+  // Throws DiagramError for unconnected inputs, and for algebraic loops unless told to solve
+  // them.
+  explicit Model(const Diagram& diagram, const ModelOptions& options = {});
 
   const std::vector<FlatBlock>& blocks() const { return blocks_; }
   const std::vector<OutputEval>& schedule() const { return schedule_; }
   const std::vector<SignalInfo>& signals() const { return signals_; }
+  const std::vector<AlgebraicLoop>& loops() const { return loops_; }
+  // A run with algebraic_loops = "error" of a model compiled to solve loops: throws the
+  // DiagramError compiling it that way would have thrown.
+  void check_loops_allowed(AlgebraicLoops setting) const;
   // A signal by "block.port", including a subsystem's outputs by their own names ("sub.y",
   // an alias of the inner output that drives it); nullptr when unknown.
   const SignalInfo* find_signal(const std::string& name) const;
@@ -78,8 +103,11 @@ class Model {
 
  private:
   void build_indices();
+  // The schedule and loops_ from the port graph: node -> (successor, via input of its block).
+  void schedule_with_loops(const std::vector<std::vector<std::pair<int, int>>>& succ);
   std::vector<FlatBlock> blocks_;
   std::vector<OutputEval> schedule_;
+  std::vector<AlgebraicLoop> loops_;
   std::vector<SignalInfo> signals_;
   std::vector<SignalInfo> aliases_;  // subsystem outputs
   std::unordered_map<std::string, int> block_index_;

@@ -19,6 +19,9 @@ enum class LinearSolver { Auto, Dense, Band, Sparse };
 // schedule (difference quotients per colour for blocks that give none), or CVODE's own
 // difference quotients over every column (dense and band only).
 enum class JacobianMethod { Assembled, DifferenceQuotient };
+// Direct-feedthrough outputs that form a cycle: refused when the model is compiled, or solved at
+// every evaluation by a Newton iteration on a few torn signals (docs/design.md).
+enum class AlgebraicLoops { Error, Solve };
 
 struct SimOptions {
   double t_start = 0.0;
@@ -26,6 +29,7 @@ struct SimOptions {
   Method method = Method::Bdf;  // BDF + Newton + dense LU (stiff), or Adams-Moulton
   LinearSolver linear_solver = LinearSolver::Auto;
   JacobianMethod jacobian = JacobianMethod::Assembled;
+  AlgebraicLoops algebraic_loops = AlgebraicLoops::Error;
   double rtol = 1e-6;
   double atol = 1e-8;
   double max_step = 0.0;      // 0: unlimited (blocks may still limit it)

@@ -1,0 +1,226 @@
+// Algebraic loops: refused by default, solved with algebraic_loops = "solve" (torn, a Newton
+// iteration at every evaluation) in linear, nonlinear, vector and subsystem loops, feeding an
+// integrator (with its Jacobian), and a loop without a solution stopping the run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "blocksim/diagram.hpp"
+#include "blocksim/errors.hpp"
+#include "blocksim/linearize.hpp"
+#include "blocksim/model.hpp"
+#include "blocksim/simulator.hpp"
+#include "test_support.hpp"
+
+using namespace blocksim;
+
+namespace {
+
+ModelOptions solving() {
+  ModelOptions o;
+  o.algebraic_loops = AlgebraicLoops::Solve;
+  return o;
+}
+
+SimOptions solve_options(double t_end, double output_step) {
+  SimOptions o = tight_options(t_end, output_step);
+  o.algebraic_loops = AlgebraicLoops::Solve;
+  return o;
+}
+
+// y = u - k y, named `prefix`sum and `prefix`k, u a sine.
+void add_linear_loop(Diagram& d, const std::string& prefix, double k) {
+  d.add("Sine", prefix + "u", {{"amplitude", 1.5}, {"frequency", 2.0}, {"bias", 0.25}});
+  d.add("Sum", prefix + "sum", {{"signs", "+-"}});
+  d.add("Gain", prefix + "k", {{"k", k}});
+  d.connect(prefix + "u.y", prefix + "sum.u1");
+  d.connect(prefix + "sum.y", prefix + "k.u");
+  d.connect(prefix + "k.y", prefix + "sum.u2");
+}
+
+// A measured accuracy, for the test report (--gtest_output=xml).
+void record(const char* key, double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  testing::Test::RecordProperty(key, text);
+}
+
+// The largest |y - u / (1 + k)| / (1 + |y|) over a run's samples.
+double linear_loop_error(const Result& r, const std::string& prefix, double k) {
+  const auto u = r.column(prefix + "u.y");
+  const auto y = r.column(prefix + "sum.y");
+  double worst = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i)
+    worst = std::max(worst, std::fabs(y[i] - u[i] / (1 + k)) / (1 + std::fabs(y[i])));
+  return worst;
+}
+
+}  // namespace
+
+TEST(AlgebraicLoop, RefusedByDefaultWithTodaysMessage) {
+  Diagram d;
+  add_linear_loop(d, "", 2.0);
+  EXPECT_THROW_MSG(Model{d}, DiagramError,
+                   "algebraic loop: ", "k.y -> sum.u2 -> sum.y -> k.u -> k.y");
+  // Compiled to solve, but run with the default setting: the same error.
+  const Model m(d, solving());
+  EXPECT_THROW_MSG(simulate(m, tight_options(1.0, 0.1)), DiagramError, "algebraic loop: ");
+  EXPECT_THROW_MSG(simulate(d, tight_options(1.0, 0.1)), DiagramError, "algebraic loop: ");
+}
+
+TEST(AlgebraicLoop, LinearLoopSolvedExactly) {
+  Diagram d;
+  add_linear_loop(d, "", 2.0);
+  const Model m(d, solving());
+  ASSERT_EQ(m.loops().size(), 1u);
+  EXPECT_EQ(m.loops()[0].tears.size(), 1u);
+  EXPECT_NE(m.loops()[0].path.find("k.y"), std::string::npos);
+  const Result r = simulate(d, solve_options(5.0, 0.01));
+  ASSERT_GT(r.t.size(), 400u);
+  const double err = linear_loop_error(r, "", 2.0);
+  EXPECT_LE(err, 1e-10);
+  record("linear_loop_max_relative_error", err);
+}
+
+TEST(AlgebraicLoop, NonlinearLoopMatchesNewton) {
+  // y = u - y^3 (Polynomial -x^3): y + y^3 = u, one real root.
+  Diagram d;
+  d.add("Sine", "u", {{"amplitude", 3.0}, {"frequency", 1.0}});
+  d.add("Polynomial", "cube", {{"coeffs", {-1.0, 0.0, 0.0, 0.0}}});
+  d.add("Sum", "sum", {{"signs", "++"}});
+  d.connect("u.y", "sum.u1");
+  d.connect("cube.y", "sum.u2");
+  d.connect("sum.y", "cube.x");
+  const Result r = simulate(d, solve_options(6.0, 0.01));
+  const auto u = r.column("u.y");
+  const auto y = r.column("sum.y");
+  double worst = 0.0;
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    double z = 0.0;  // Newton on z + z^3 - u
+    for (int it = 0; it < 100; ++it) z -= (z + z * z * z - u[i]) / (1 + 3 * z * z);
+    worst = std::max(worst, std::fabs(y[i] - z) / (1 + std::fabs(z)));
+  }
+  EXPECT_LE(worst, 1e-10);
+  record("nonlinear_loop_max_relative_error", worst);
+}
+
+TEST(AlgebraicLoop, LoopFeedingAnIntegratorMatchesClosedFormAndJacobian) {
+  // y = u - k y - x, x' = y: x' = (u - x) / (1 + k), a lag with tau = 1 + k.
+  const double k = 2.0, tau = 1 + k;
+  Diagram d;
+  d.add("Step", "u", {{"time", 0.0}});
+  d.add("Sum", "sum", {{"signs", "+--"}});
+  d.add("Gain", "k", {{"k", k}});
+  d.add("Integrator", "x");
+  d.connect("u.y", "sum.u1");
+  d.connect("k.y", "sum.u2");
+  d.connect("x.y", "sum.u3");
+  d.connect("sum.y", "k.u");
+  d.connect("sum.y", "x.u");
+  const Model m(d, solving());
+  const SimOptions o = solve_options(6.0, 0.05);
+  const Result r = simulate(m, o);
+  const auto x = r.column("x.y");
+  double worst = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    worst = std::max(worst, std::fabs(x[i] - (1 - std::exp(-r.t[i] / tau))));
+  EXPECT_LE(worst, 1e-8);
+  record("integrated_loop_max_error", worst);
+  const JacobianAt J = jacobian_at(m, run_until(o, 1.3));
+  ASSERT_EQ(J.n, 1);
+  EXPECT_NEAR(J.assembled[0], -1 / tau, 1e-12);
+  expect_matches(J, 1e-7, "loop into an integrator");
+  // Linearised from u to the loop's signal: D = 1 / (1 + k).
+  const LinearModel lm = linearize(m, {"u.y"}, {"sum.y"}, o, true);
+  ASSERT_EQ(lm.D.size(), 1u);
+  EXPECT_NEAR(lm.D[0], 1 / tau, 1e-9);
+  EXPECT_NEAR(lm.A[0], -1 / tau, 1e-9);
+}
+
+TEST(AlgebraicLoop, LoopThroughASubsystem) {
+  Diagram inner;  // the loop's gain, behind a subsystem's ports
+  inner.add("Inport", "in");
+  inner.add("Gain", "k", {{"k", 4.0}});
+  inner.add("Outport", "out");
+  inner.connect("in.y", "k.u");
+  inner.connect("k.y", "out.u");
+  Diagram d;
+  d.add("Sine", "u", {{"amplitude", 1.5}, {"frequency", 2.0}, {"bias", 0.25}});
+  d.add("Sum", "sum", {{"signs", "+-"}});
+  d.add_subsystem("g", inner);
+  d.connect("u.y", "sum.u1");
+  d.connect("sum.y", "g.in");
+  d.connect("g.out", "sum.u2");
+  EXPECT_THROW_MSG(Model{d}, DiagramError, "algebraic loop: ", "g/k.y");
+  const Result r = simulate(d, solve_options(3.0, 0.01));
+  EXPECT_LE(linear_loop_error(r, "", 4.0), 1e-10);
+}
+
+TEST(AlgebraicLoop, TwoIndependentLoops) {
+  Diagram d;
+  add_linear_loop(d, "a_", 2.0);
+  add_linear_loop(d, "b_", 0.5);
+  const Model m(d, solving());
+  EXPECT_EQ(m.loops().size(), 2u);
+  const Result r = simulate(m, solve_options(3.0, 0.01));
+  EXPECT_LE(linear_loop_error(r, "a_", 2.0), 1e-10);
+  EXPECT_LE(linear_loop_error(r, "b_", 0.5), 1e-10);
+}
+
+TEST(AlgebraicLoop, VectorTearSignal) {
+  // y = u - K y with y of width 2: y = (I + K)^-1 u.
+  Diagram d;
+  d.add("Sine", "u1", {{"amplitude", 1.0}, {"frequency", 1.0}});
+  d.add("Step", "u2", {{"time", 0.5}, {"initial", -1.0}, {"final", 2.0}});
+  d.add("Mux", "mux");
+  d.add("Sum", "sum", {{"signs", "+-"}, {"width", 2}});
+  d.add("Gain", "K", {{"k", {{1.0, 0.5}, {-0.25, 2.0}}}});
+  d.connect("u1.y", "mux.u1");
+  d.connect("u2.y", "mux.u2");
+  d.connect("mux.y", "sum.u1");
+  d.connect("sum.y", "K.u");
+  d.connect("K.y", "sum.u2");
+  const Model m(d, solving());
+  ASSERT_EQ(m.loops().size(), 1u);
+  const Result r = simulate(m, solve_options(2.0, 0.01));
+  const auto y1 = r.column("sum.y", 0);
+  const auto y2 = r.column("sum.y", 1);
+  const auto a = r.column("u1.y");
+  const auto b = r.column("u2.y");
+  // (I + K) = [[2, 0.5], [-0.25, 3]], determinant 6.125.
+  double worst = 0.0;
+  for (std::size_t i = 0; i < y1.size(); ++i) {
+    const double e1 = (3 * a[i] - 0.5 * b[i]) / 6.125, e2 = (0.25 * a[i] + 2 * b[i]) / 6.125;
+    worst = std::max({worst, std::fabs(y1[i] - e1), std::fabs(y2[i] - e2)});
+  }
+  EXPECT_LE(worst, 1e-10);
+  record("vector_loop_max_error", worst);
+}
+
+TEST(AlgebraicLoop, LoopWithoutSolutionStopsTheRunKeepingItsResult) {
+  // y = y^2 + u: real roots while u <= 1/4; u ramps from 0, so the loop fails near t = 0.25.
+  Diagram d;
+  d.add("Ramp", "u", {{"slope", 1.0}});
+  d.add("Polynomial", "sq", {{"coeffs", {1.0, 0.0, 0.0}}});
+  d.add("Sum", "sum", {{"signs", "++"}});
+  d.add("Integrator", "x");  // something to integrate
+  d.connect("sq.y", "sum.u1");
+  d.connect("u.y", "sum.u2");
+  d.connect("sum.y", "sq.x");
+  d.connect("sum.y", "x.u");
+  try {
+    simulate(d, solve_options(1.0, 0.01));
+    ADD_FAILURE() << "expected a SolverError";
+  } catch (const SolverError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("algebraic loop through "), std::string::npos) << what;
+    EXPECT_NE(what.find("sq.y -> sum.u1"), std::string::npos) << what;
+    EXPECT_NE(what.find("did not converge at t = "), std::string::npos) << what;
+    ASSERT_TRUE(e.partial_result());
+    ASSERT_FALSE(e.partial_result()->t.empty());
+    EXPECT_GT(e.partial_result()->t.back(), 0.2);
+    EXPECT_LT(e.time(), 0.3);
+    record("no_solution_failed_at_t", e.time());
+  }
+}
