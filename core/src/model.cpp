@@ -466,8 +466,9 @@ Model::Model(const Diagram& diagram, const ModelOptions& options) {
   throw loop_error(describe_cycle(start, pred, signals_, blocks_, seen));
 }
 
-// Kahn's order over the strongly connected components (Tarjan numbers them sinks first), each
-// loop's steps together as order_loop() chooses.
+// The strongly connected components in topological order (Tarjan numbers every component
+// below those it is reached from: decreasing numbers), each loop's steps together in the order
+// order_loop() chooses.
 void Model::schedule_with_loops(const Graph& succ) {
   const int nn = static_cast<int>(succ.size());
   int count = 0;
@@ -480,13 +481,13 @@ void Model::schedule_with_loops(const Graph& succ) {
   const auto pred = predecessors(succ, [&](int n, int m) { return comp[n] == comp[m]; });
   std::vector<int> scratch(nn, -1);
   for (int c = count - 1; c >= 0; --c) {
-    const std::vector<int> nodes(members.begin() + comp_start[c],
-                                 members.begin() + comp_start[c + 1]);
-    const int n0 = nodes[0];
-    if (nodes.size() == 1 && pred[n0].first < 0) {  // no loop, not even through itself
+    const int n0 = members[comp_start[c]];
+    if (comp_start[c + 1] - comp_start[c] == 1 && pred[n0].first < 0) {  // not even a self-loop
       schedule_.push_back({signals_[n0].block, signals_[n0].port});
       continue;
     }
+    const std::vector<int> nodes(members.begin() + comp_start[c],
+                                 members.begin() + comp_start[c + 1]);
     AlgebraicLoop loop;
     loop.first = static_cast<int>(schedule_.size());
     loop.size = static_cast<int>(nodes.size());

@@ -117,8 +117,9 @@ class Diagram:
         return diagram, opts
 
     def compile(self) -> "_core.Model":
-        """The compiled model, for repeated runs with ``blocksim._core.simulate_model``."""
-        return _core.Model(self._d)
+        """The compiled model, for repeated runs with ``blocksim._core.simulate_model``
+        (compiled for this diagram's settings: ``algebraic_loops`` decides how loops are)."""
+        return _core.Model(self._d, dict(self.options))
 
     def _with_overrides(self, params: Mapping[str, Any]) -> "Diagram":
         """A copy with ``params`` applied: block parameters ("pid.kp") are set in place on a

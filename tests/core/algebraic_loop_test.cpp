@@ -5,8 +5,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
+#include <utility>
 
 #include "blocksim/diagram.hpp"
+#include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
 #include "blocksim/linearize.hpp"
 #include "blocksim/model.hpp"
@@ -21,6 +24,11 @@ ModelOptions solving() {
   ModelOptions o;
   o.algebraic_loops = AlgebraicLoops::Solve;
   return o;
+}
+
+// Connections, (from, to) each.
+void wire(Diagram& d, std::initializer_list<std::pair<const char*, const char*>> links) {
+  for (const auto& [from, to] : links) d.connect(from, to);
 }
 
 SimOptions solve_options(double t_end, double output_step) {
@@ -89,9 +97,7 @@ TEST(AlgebraicLoop, NonlinearLoopMatchesNewton) {
   d.add("Sine", "u", {{"amplitude", 3.0}, {"frequency", 1.0}});
   d.add("Polynomial", "cube", {{"coeffs", {-1.0, 0.0, 0.0, 0.0}}});
   d.add("Sum", "sum", {{"signs", "++"}});
-  d.connect("u.y", "sum.u1");
-  d.connect("cube.y", "sum.u2");
-  d.connect("sum.y", "cube.x");
+  wire(d, {{"u.y", "sum.u1"}, {"cube.y", "sum.u2"}, {"sum.y", "cube.x"}});
   const Result r = simulate(d, solve_options(6.0, 0.01));
   const auto u = r.column("u.y");
   const auto y = r.column("sum.y");
@@ -113,11 +119,11 @@ TEST(AlgebraicLoop, LoopFeedingAnIntegratorMatchesClosedFormAndJacobian) {
   d.add("Sum", "sum", {{"signs", "+--"}});
   d.add("Gain", "k", {{"k", k}});
   d.add("Integrator", "x");
-  d.connect("u.y", "sum.u1");
-  d.connect("k.y", "sum.u2");
-  d.connect("x.y", "sum.u3");
-  d.connect("sum.y", "k.u");
-  d.connect("sum.y", "x.u");
+  wire(d, {{"u.y", "sum.u1"},
+           {"k.y", "sum.u2"},
+           {"x.y", "sum.u3"},
+           {"sum.y", "k.u"},
+           {"sum.y", "x.u"}});
   const Model m(d, solving());
   const SimOptions o = solve_options(6.0, 0.05);
   const Result r = simulate(m, o);
@@ -143,15 +149,12 @@ TEST(AlgebraicLoop, LoopThroughASubsystem) {
   inner.add("Inport", "in");
   inner.add("Gain", "k", {{"k", 4.0}});
   inner.add("Outport", "out");
-  inner.connect("in.y", "k.u");
-  inner.connect("k.y", "out.u");
+  wire(inner, {{"in.y", "k.u"}, {"k.y", "out.u"}});
   Diagram d;
   d.add("Sine", "u", {{"amplitude", 1.5}, {"frequency", 2.0}, {"bias", 0.25}});
   d.add("Sum", "sum", {{"signs", "+-"}});
   d.add_subsystem("g", inner);
-  d.connect("u.y", "sum.u1");
-  d.connect("sum.y", "g.in");
-  d.connect("g.out", "sum.u2");
+  wire(d, {{"u.y", "sum.u1"}, {"sum.y", "g.in"}, {"g.out", "sum.u2"}});
   EXPECT_THROW_MSG(Model{d}, DiagramError, "algebraic loop: ", "g/k.y");
   const Result r = simulate(d, solve_options(3.0, 0.01));
   EXPECT_LE(linear_loop_error(r, "", 4.0), 1e-10);
@@ -176,11 +179,11 @@ TEST(AlgebraicLoop, VectorTearSignal) {
   d.add("Mux", "mux");
   d.add("Sum", "sum", {{"signs", "+-"}, {"width", 2}});
   d.add("Gain", "K", {{"k", {{1.0, 0.5}, {-0.25, 2.0}}}});
-  d.connect("u1.y", "mux.u1");
-  d.connect("u2.y", "mux.u2");
-  d.connect("mux.y", "sum.u1");
-  d.connect("sum.y", "K.u");
-  d.connect("K.y", "sum.u2");
+  wire(d, {{"u1.y", "mux.u1"},
+           {"u2.y", "mux.u2"},
+           {"mux.y", "sum.u1"},
+           {"sum.y", "K.u"},
+           {"K.y", "sum.u2"}});
   const Model m(d, solving());
   ASSERT_EQ(m.loops().size(), 1u);
   const Result r = simulate(m, solve_options(2.0, 0.01));
@@ -205,10 +208,7 @@ TEST(AlgebraicLoop, LoopWithoutSolutionStopsTheRunKeepingItsResult) {
   d.add("Polynomial", "sq", {{"coeffs", {1.0, 0.0, 0.0}}});
   d.add("Sum", "sum", {{"signs", "++"}});
   d.add("Integrator", "x");  // something to integrate
-  d.connect("sq.y", "sum.u1");
-  d.connect("u.y", "sum.u2");
-  d.connect("sum.y", "sq.x");
-  d.connect("sum.y", "x.u");
+  wire(d, {{"sq.y", "sum.u1"}, {"u.y", "sum.u2"}, {"sum.y", "sq.x"}, {"sum.y", "x.u"}});
   try {
     simulate(d, solve_options(1.0, 0.01));
     ADD_FAILURE() << "expected a SolverError";
@@ -223,4 +223,55 @@ TEST(AlgebraicLoop, LoopWithoutSolutionStopsTheRunKeepingItsResult) {
     EXPECT_LT(e.time(), 0.3);
     record("no_solution_failed_at_t", e.time());
   }
+}
+
+TEST(AlgebraicLoop, NonlinearLoopOverTwoStatesHasTheCentralDifferenceJacobian) {
+  // y = u - x2 y - x1 (a Product in the loop): y = (u - x1) / (1 + x2); x1' = y, x2' = 1 - x2.
+  Diagram d;
+  d.add("Sine", "u", {{"amplitude", 2.0}, {"frequency", 1.5}, {"bias", 1.0}});
+  d.add("Product", "p");
+  d.add("Sum", "sum", {{"signs", "+--"}});
+  d.add("Integrator", "x1");
+  d.add("Integrator", "x2", {{"x0", {0.5}}});
+  d.add("Constant", "one");
+  d.add("Sum", "e2", {{"signs", "+-"}});
+  wire(d, {{"u.y", "sum.u1"},
+           {"p.y", "sum.u2"},
+           {"x1.y", "sum.u3"},
+           {"x2.y", "p.u1"},
+           {"sum.y", "p.u2"},
+           {"sum.y", "x1.u"},
+           {"one.y", "e2.u1"},
+           {"x2.y", "e2.u2"},
+           {"e2.y", "x2.u"}});
+  const Model m(d, solving());
+  const SimOptions o = solve_options(4.0, 0.1);
+  for (double t : {0.4, 1.7, 3.9}) {
+    const JacobianAt J = jacobian_at(m, run_until(o, t));
+    ASSERT_EQ(J.n, 2);
+    expect_matches(J, 1e-7, "loop through a product at t = " + std::to_string(t));
+  }
+}
+
+TEST(AlgebraicLoop, SettingOfADiagramFile) {
+  const Json doc = Json::parse(R"({
+    "version": 1,
+    "blocks": [
+      {"name": "u", "type": "Step", "params": {"time": 0}},
+      {"name": "sum", "type": "Sum", "params": {"signs": "+-"}},
+      {"name": "k", "type": "Gain", "params": {"k": 4}}
+    ],
+    "connections": [["u.y", "sum.u1"], ["sum.y", "k.u"], ["k.y", "sum.u2"]],
+    "simulation": {"t_end": 1, "output_step": 0.1, "algebraic_loops": "solve"}
+  })");
+  const DiagramFile f = load_diagram_json(doc, "<loop>", ".");
+  ASSERT_TRUE(f.model);
+  EXPECT_EQ(f.model->loops().size(), 1u);
+  const Result r = simulate(*f.model, f.options);
+  for (double y : r.column("sum.y")) EXPECT_NEAR(y, 0.2, 1e-14);
+  EXPECT_EQ(sim_options_to_json(f.options).at("algebraic_loops"), "solve");  // saved again
+  Json plain = doc;
+  plain["simulation"].erase("algebraic_loops");
+  EXPECT_THROW_MSG(load_diagram_json(plain, "<loop>", "."), DiagramError,
+                   "algebraic loop: ", "k.y -> sum.u2");
 }
