@@ -48,4 +48,11 @@ inline Json parse_settings(const std::vector<std::string>& sims) {
   return out;
 }
 
+// The --sim settings compiling the model needs, passed to the loader (which compiles it).
+inline void settings_for_compiling(const Json& settings, LoadOptions& load) {
+  if (settings.contains("algebraic_loops"))
+    load.algebraic_loops =
+        sim_options_from_json({{"algebraic_loops", settings["algebraic_loops"]}}).algebraic_loops;
+}
+
 }  // namespace blocksim::cli

@@ -68,9 +68,7 @@ int run(const std::string& file, const std::vector<std::string>& sets, const Jso
   LoadOptions load;
   load.overrides = parse_overrides(sets);
   if (allow_plugins) load.plugins = PluginPolicy::Allow;
-  if (settings.contains("algebraic_loops"))  // compiling the model needs it
-    load.algebraic_loops =
-        sim_options_from_json({{"algebraic_loops", settings["algebraic_loops"]}}).algebraic_loops;
+  settings_for_compiling(settings, load);
   DiagramFile df = load_diagram_file(file, load);
   df.options = sim_options_from_json(settings, df.options);
   check_sim_options(df.options);

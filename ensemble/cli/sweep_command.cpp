@@ -91,8 +91,9 @@ DiagramFile load(const SweepArgs& a) {
   for (const auto& p : a.plugins) load_plugin(p);
   LoadOptions load;
   if (a.allow_plugins) load.plugins = PluginPolicy::Allow;
-  DiagramFile df = load_diagram_file(a.file, load);
   Json settings = cli::parse_settings(a.sims);
+  cli::settings_for_compiling(settings, load);
+  DiagramFile df = load_diagram_file(a.file, load);
   if (a.cmd->count("--t-end")) settings["t_end"] = a.t_end;
   df.options = sim_options_from_json(settings, df.options);
   check_sim_options(df.options);

@@ -275,3 +275,39 @@ TEST(AlgebraicLoop, SettingOfADiagramFile) {
   EXPECT_THROW_MSG(load_diagram_json(plain, "<loop>", "."), DiagramError,
                    "algebraic loop: ", "k.y -> sum.u2");
 }
+
+TEST(AlgebraicLoop, LongLoopCompilesWithoutRecursion) {
+  // y = u - y through 20,000 unit gains: one loop, one tear, y = u / 2.
+  const int n = 20000;
+  Diagram d;
+  d.add("Step", "u", {{"time", 0.0}});
+  d.add("Sum", "sum", {{"signs", "+-"}});
+  d.connect("u.y", "sum.u1");
+  std::string prev = "sum.y";
+  for (int i = 0; i < n; ++i) {
+    const std::string g = "g" + std::to_string(i);
+    d.add("Gain", g, {{"k", 1.0}});
+    d.connect(prev, g + ".u");
+    prev = g + ".y";
+  }
+  d.connect(prev, "sum.u2");
+  const Model m(d, solving());
+  ASSERT_EQ(m.loops().size(), 1u);
+  EXPECT_EQ(m.loops()[0].size, n + 1);
+  EXPECT_EQ(m.loops()[0].tears.size(), 1u);
+  SimOptions o = solve_options(1.0, 0.5);
+  o.log = {"sum.y"};
+  const Result r = simulate(m, o);
+  for (double y : r.column("sum.y")) EXPECT_NEAR(y, 0.5, 1e-12);
+}
+
+TEST(AlgebraicLoop, NaNInALoopIsReportedAsSuch) {
+  // y = 0 / y: every guess gives NaN (0 / 0 at the start).
+  Diagram d;
+  d.add("Constant", "c", {{"value", {0.0}}});
+  d.add("Product", "p", {{"ops", "*/"}});
+  d.add("Integrator", "x");
+  wire(d, {{"c.y", "p.u1"}, {"p.y", "p.u2"}, {"p.y", "x.u"}});
+  EXPECT_THROW_MSG(simulate(d, solve_options(1.0, 0.1)), SolverError, "output \"y\"",
+                   "in the algebraic loop through p.y -> p.u2 -> p.y", "NaN");
+}
