@@ -155,10 +155,13 @@ void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& p
         dep_end[segments_[k].dst + i] = end;
       }
   };
-  int loop_first_dep = 0;
+  int loop_first_dep = 0, open_loop = -1;  // the loop being walked: its first dependency
   for (std::size_t si = 0; si < segments_.size(); ++si) {
     const Segment& s = segments_[si];
-    if (s.group >= 0) loop_first_dep = static_cast<int>(deps.size());
+    if (s.group >= 0) {
+      loop_first_dep = static_cast<int>(deps.size());
+      open_loop = s.group;
+    }
     const FlatBlock& fb = m.blocks()[s.block];
     const auto& pat = patterns[s.block];
     order.clear();  // this segment's entries by row
@@ -196,9 +199,7 @@ void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& p
     }
     const bool loop_ends =
         s.loop >= 0 && (si + 1 == segments_.size() || segments_[si + 1].loop != s.loop);
-    if (loop_ends)
-      for (const LoopTangents& g : groups_)
-        if (g.end == static_cast<int>(si) + 1) merge_loop(g, loop_first_dep);
+    if (loop_ends) merge_loop(groups_[open_loop], loop_first_dep);
   }
   std::vector<int> row_start(static_cast<std::size_t>(n_) + 1, 0), cols;
   for (int i = 0; i < n_; ++i) {

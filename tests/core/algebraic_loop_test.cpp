@@ -251,6 +251,16 @@ TEST(AlgebraicLoop, NonlinearLoopOverTwoStatesHasTheCentralDifferenceJacobian) {
     ASSERT_EQ(J.n, 2);
     expect_matches(J, 1e-7, "loop through a product at t = " + std::to_string(t));
   }
+  // Every linear solver over that pattern, and CVODE's own difference quotients, agree.
+  const double x1 = simulate(m, o).column("x1.y").back();
+  for (LinearSolver ls : {LinearSolver::Dense, LinearSolver::Band, LinearSolver::Sparse}) {
+    SimOptions other = o;
+    other.linear_solver = ls;
+    EXPECT_NEAR(simulate(m, other).column("x1.y").back(), x1, 1e-8);
+  }
+  SimOptions dq = o;
+  dq.jacobian = JacobianMethod::DifferenceQuotient;
+  EXPECT_NEAR(simulate(m, dq).column("x1.y").back(), x1, 1e-8);
 }
 
 TEST(AlgebraicLoop, SettingOfADiagramFile) {
