@@ -10,6 +10,7 @@
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/diagram_file.hpp"
+#include "blocksim/ensemble/ensemble.hpp"
 #include "blocksim/errors.hpp"
 #include "blocksim/linearize.hpp"
 #include "blocksim/model.hpp"
@@ -263,8 +264,11 @@ TEST(AlgebraicLoop, NonlinearLoopOverTwoStatesHasTheCentralDifferenceJacobian) {
   EXPECT_NEAR(simulate(m, dq).column("x1.y").back(), x1, 1e-8);
 }
 
-TEST(AlgebraicLoop, SettingOfADiagramFile) {
-  const Json doc = Json::parse(R"({
+namespace {
+
+// A document: y = u - 4 y with a unit step u, loops solved: y = 0.2.
+Json loop_document() {
+  return Json::parse(R"({
     "version": 1,
     "blocks": [
       {"name": "u", "type": "Step", "params": {"time": 0}},
@@ -274,6 +278,12 @@ TEST(AlgebraicLoop, SettingOfADiagramFile) {
     "connections": [["u.y", "sum.u1"], ["sum.y", "k.u"], ["k.y", "sum.u2"]],
     "simulation": {"t_end": 1, "output_step": 0.1, "algebraic_loops": "solve"}
   })");
+}
+
+}  // namespace
+
+TEST(AlgebraicLoop, SettingOfADiagramFile) {
+  const Json doc = loop_document();
   const DiagramFile f = load_diagram_json(doc, "<loop>", ".");
   ASSERT_TRUE(f.model);
   EXPECT_EQ(f.model->loops().size(), 1u);
@@ -320,4 +330,18 @@ TEST(AlgebraicLoop, NaNInALoopIsReportedAsSuch) {
   wire(d, {{"c.y", "p.u1"}, {"p.y", "p.u2"}, {"p.y", "x.u"}});
   EXPECT_THROW_MSG(simulate(d, solve_options(1.0, 0.1)), SolverError, "output \"y\"",
                    "in the algebraic loop through p.y -> p.u2 -> p.y", "NaN");
+}
+
+TEST(AlgebraicLoop, EnsembleSweepsAGainInALoop) {
+  const DiagramFile f = load_diagram_json(loop_document(), "<loop>", ".");
+  CaseTable cases;
+  cases.names = {"k.k"};
+  cases.rows = {{1.0}, {3.0}, {9.0}};
+  EnsembleSpec spec;
+  spec.finals = {"sum.y"};
+  spec.jobs = 2;
+  const EnsembleResult r = run_ensemble(f, cases, spec);
+  ASSERT_EQ(r.count(CaseStatus::Ok), 3u);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_NEAR(r.finals[i], 1 / (1 + cases.rows[i][0].get<double>()), 1e-14);
 }
