@@ -1,6 +1,9 @@
 """Algebraic loops from Python: refused by default, solved with algebraic_loops="solve" in
 simulate, linearize and ensembles, and a loop without a solution raising SolverError with the
 partial result."""
+import json
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -85,3 +88,27 @@ def test_compiled_model_follows_the_settings():
     opts = dict(d.options, t_end=1.0, output_step=0.1)
     r = blocksim._core.simulate_model(model, opts)
     np.testing.assert_allclose(r["sum.y"], r["u.y"] / 3.0, rtol=1e-12, atol=1e-15)
+
+
+def test_cli_setting_reaches_the_compiler(cli, tmp_path):
+    doc = {
+        "version": 1,
+        "blocks": [
+            {"name": "u", "type": "Step", "params": {"time": 0}},
+            {"name": "sum", "type": "Sum", "params": {"signs": "+-"}},
+            {"name": "k", "type": "Gain", "params": {"k": 4}},
+        ],
+        "connections": [["u.y", "sum.u1"], ["sum.y", "k.u"], ["k.y", "sum.u2"]],
+        "simulation": {"t_end": 1, "output_step": 0.5},
+    }
+    path = tmp_path / "loop.json"
+    path.write_text(json.dumps(doc))
+    refused = subprocess.run([cli, "run", str(path), "-q"], capture_output=True, text=True)
+    assert refused.returncode == 2 and "algebraic loop: " in refused.stderr
+    out = tmp_path / "out.csv"
+    solved = subprocess.run([cli, "run", str(path), "-q", "--sim", "algebraic_loops=solve",
+                             "--out", str(out)], capture_output=True, text=True)
+    assert solved.returncode == 0, solved.stderr
+    header, *rows = out.read_text().splitlines()
+    col = header.split(",").index("sum.y")
+    assert all(abs(float(r.split(",")[col]) - 0.2) < 1e-14 for r in rows)
