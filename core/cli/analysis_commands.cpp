@@ -38,8 +38,10 @@ void add_common(CLI::App* cmd, Common& c) {
 DiagramFile load(const Common& c) {
   LoadOptions load;
   for (const auto& s : c.sets) load.overrides.push_back(parse_override(s));
+  const Json settings = parse_settings(c.sims);
+  settings_for_compiling(settings, load);
   DiagramFile df = load_diagram_file(c.file, load);
-  df.options = sim_options_from_json(parse_settings(c.sims), df.options);
+  df.options = sim_options_from_json(settings, df.options);
   if (!c.initial_state.empty()) {
     auto snap = std::make_shared<const Snapshot>(load_snapshot(c.initial_state));
     if (df.model) check_snapshot_fits(*snap, *df.model);  // before the times it implies
@@ -91,7 +93,8 @@ int run_linearize(const LinearizeArgs& a, bool at_given) {
   how.pade_order = a.pade;
   how.at_start = !at_given;
   if (at_given) o.t_end = a.at;
-  const auto model = df.model ? df.model : std::make_shared<const Model>(df.diagram);
+  const auto model =
+      df.model ? df.model : std::make_shared<const Model>(df.diagram, model_options(df.options));
   const LinearModel lm = linearize(*model, a.inputs, a.outputs, o, how);
   const std::size_t n = lm.states.size(), m = lm.inputs.size(), p = lm.outputs.size();
   if (!a.common.json) {
@@ -139,7 +142,8 @@ int run_trim(const TrimArgs& a) {
   t.free = a.free;
   t.tolerance = a.tolerance;
   t.max_iterations = a.max_iterations;
-  const auto model = df.model ? df.model : std::make_shared<const Model>(df.diagram);
+  const auto model =
+      df.model ? df.model : std::make_shared<const Model>(df.diagram, model_options(df.options));
   const TrimResult r = trim(*model, t, df.options);
   if (!a.common.json) {
     std::printf("%s: %s after %d iterations (largest scaled residual %.3g)\n",

@@ -106,6 +106,7 @@ int run(const RunArgs& a) {
   LoadOptions load;
   load.overrides = parse_overrides(a.sets);
   if (a.allow_plugins) load.plugins = PluginPolicy::Allow;
+  settings_for_compiling(a.settings, load);
   DiagramFile df = load_diagram_file(file, load);
   df.options = sim_options_from_json(a.settings, df.options);
   if (!a.initial_state.empty()) {

@@ -22,7 +22,8 @@
 namespace blocksim::sim {
 
 // What every entry point checks before a run: the snapshot fits the model (first: the most
-// telling error when a snapshot is used with the wrong diagram), then every setting.
+// telling error when a snapshot is used with the wrong diagram), every setting, and that the
+// model's algebraic loops are allowed.
 void check_request(const Model& m, const SimOptions& options);
 
 // One element of an analysis signal (linearize, trim).

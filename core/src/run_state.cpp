@@ -11,6 +11,9 @@ namespace blocksim::sim {
 void check_request(const Model& m, const SimOptions& options) {
   if (options.initial_state) check_snapshot_fits(*options.initial_state, m);
   check_sim_options(options);
+  // A model compiled to solve algebraic loops is not run with algebraic_loops = "error"
+  // (which then behaves as if it had been compiled so).
+  m.check_loops_allowed(options.algebraic_loops);
 }
 
 // The states, discrete states and works the run starts from: a snapshot's, then the x0

@@ -232,7 +232,7 @@ Result simulate(const Model& model, const SimOptions& options) {
 }
 
 Result simulate(const Diagram& diagram, const SimOptions& options) {
-  const Model model(diagram);
+  const Model model(diagram, model_options(options));
   return simulate(model, options);
 }
 
