@@ -67,6 +67,7 @@ JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol, bo
     most_inputs = std::max(most_inputs, k + m.blocks()[b].block->num_states());
   }
   scratch_.assign(static_cast<std::size_t>(widest), 0.0);
+  scratch_minus_.assign(static_cast<std::size_t>(widest), 0.0);
   saved_.assign(static_cast<std::size_t>(most_inputs), 0.0);
 }
 
@@ -356,29 +357,32 @@ bool JacobianAssembler::numeric_segment(const Segment& s, double* out) {
     return true;
   }
   for (int i = 0; i < n_in; ++i) saved_[i] = sig[in_first[i]];  // all first: inputs may alias
-  for (int i = 0; i < n_in; ++i) sig[in_first[i]] = saved_[i] + tangent_[in_first[i]];
-  for (int j = 0; j < nx; ++j) {
-    saved_[n_in + j] = x_[x0 + j];
-    x_[x0 + j] += dx[x0 + j];
-  }
-  auto restore = [&] {
+  for (int j = 0; j < nx; ++j) saved_[n_in + j] = x_[x0 + j];
+  // The block's method at the values moved by `sign` times the tangents, into `y`.
+  auto evaluate_moved = [&](double sign, double* y) {
+    for (int i = 0; i < n_in; ++i) sig[in_first[i]] = saved_[i] + sign * tangent_[in_first[i]];
+    for (int j = 0; j < nx; ++j) x_[x0 + j] = saved_[n_in + j] + sign * dx[x0 + j];
+    try {
+      if (s.port < 0)
+        fb.block->calc_derivatives(ev_.context(s.block), y);
+      else
+        fb.block->calc_output(ev_.context(s.block), s.port, y);
+    } catch (...) {
+      for (int i = 0; i < n_in; ++i) sig[in_first[i]] = saved_[i];
+      for (int j = 0; j < nx; ++j) x_[x0 + j] = saved_[n_in + j];
+      ev_.rethrow_naming(s.block);
+    }
     for (int i = 0; i < n_in; ++i) sig[in_first[i]] = saved_[i];
     for (int j = 0; j < nx; ++j) x_[x0 + j] = saved_[n_in + j];
   };
-  const Block& block = *fb.block;
-  const Context& ctx = ev_.context(s.block);
-  try {
-    if (s.port < 0)
-      block.calc_derivatives(ctx, scratch_.data());
-    else
-      block.calc_output(ctx, s.port, scratch_.data());
-  } catch (...) {
-    restore();
-    ev_.rethrow_naming(s.block);
+  evaluate_moved(1.0, scratch_.data());
+  if (central_) {  // (f(v + d) - f(v - d)) / 2: second-order accurate, for linearisation
+    evaluate_moved(-1.0, scratch_minus_.data());
+    for (int k = 0; k < s.size; ++k) out[s.dst + k] = 0.5 * (scratch_[k] - scratch_minus_[k]);
+  } else {
+    const double* base = s.port < 0 ? base_f_ + s.dst : sig + s.dst;
+    for (int k = 0; k < s.size; ++k) out[s.dst + k] = scratch_[k] - base[k];
   }
-  restore();
-  const double* base = s.port < 0 ? base_f_ + s.dst : sig + s.dst;
-  for (int k = 0; k < s.size; ++k) out[s.dst + k] = scratch_[k] - base[k];
   if (!all_finite(out + s.dst, s.size)) {
     ev_.nonfinite.note(
         fb, "a difference quotient of its " + std::string(s.port < 0 ? "derivatives" : "outputs"),

@@ -59,6 +59,9 @@ class JacobianAssembler {
       if (opened_[i] == offset) return driver_[i];
     return tangent_[offset];
   }
+  // Blocks without partials by central differences along each direction (twice the calls,
+  // second-order accurate: linearisation, where accuracy matters more than the cost).
+  void use_central_differences() { central_ = true; }
   // Loop openings (linearisation): the tangents of these signal elements are cut, so that their
   // readers see only what direction() injects there; signal_tangent() of one gives its
   // driver's tangent, before the cut.
@@ -122,7 +125,8 @@ class JacobianAssembler {
   std::vector<double> x_, fx_, partials_;
   std::vector<double> tangent_;   // signals, then states (the seed)
   std::vector<double> dtangent_;  // derivative tangents: J times the seed
-  std::vector<double> scratch_, saved_;
+  std::vector<double> scratch_, scratch_minus_, saved_;
+  bool central_ = false;
   const double* base_f_ = nullptr;  // f(t, x) of the current evaluation
   bool all_outputs_ = false;
   std::vector<int> opened_;     // signal offsets cut by open()

@@ -195,6 +195,7 @@ LinearModel Run::linear_model_here(const std::vector<std::string>& inputs,
   lm.D.assign(no * ni, 0.0);
   JacobianAssembler jac(ev_, opt_.rtol, opt_.atol, true);
   jac.open(opened);
+  jac.use_central_differences();
   std::vector<double> xs(lm.x), seed(std::max<std::size_t>(nn, 1), 0.0);
   if (n == 0) xs.assign(1, 0.0);
   auto fail = [&] {
@@ -207,8 +208,9 @@ LinearModel Run::linear_model_here(const std::vector<std::string>& inputs,
   lm.dx.resize(nn);
   for (const AnalysisPoint& p : in) lm.u.push_back(ev_.signals[p.offset]);
   for (const AnalysisPoint& p : out) lm.y.push_back(ev_.signals[p.offset]);
-  // Increments of difference-quotient size (they cancel for blocks with partials).
-  const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
+  // Increments of the size that balances truncation and rounding in a central difference,
+  // cbrt(eps) times the value's scale (they cancel for blocks with partials).
+  const double step = std::cbrt(std::numeric_limits<double>::epsilon());
   const double typical = opt_.atol > 0 ? opt_.atol / opt_.rtol : 1.0;
   auto column = [&](int inject, double inc, std::vector<double>& top, std::vector<double>& bottom,
                     std::size_t col, std::size_t cols) {
@@ -218,13 +220,13 @@ LinearModel Run::linear_model_here(const std::vector<std::string>& inputs,
       bottom[i * cols + col] = jac.signal_tangent(out[i].offset) / inc;
   };
   for (std::size_t j = 0; j < nn; ++j) {
-    const double inc = srur * std::max({std::fabs(lm.x[j]), typical, 1e-300});
+    const double inc = step * std::max({std::fabs(lm.x[j]), typical, 1e-300});
     seed[j] = inc;
     column(-1, inc, lm.A, lm.C, j, nn);
     seed[j] = 0.0;
   }
   for (std::size_t j = 0; j < ni; ++j) {
-    const double inc = srur * std::max(1.0, std::fabs(ev_.signals[in[j].offset]));
+    const double inc = step * std::max(1.0, std::fabs(ev_.signals[in[j].offset]));
     column(in[j].offset, inc, lm.B, lm.D, j, ni);
   }
   if (!delays.empty()) close_delays(lm, delays, how.pade_order, n_in, n_out);

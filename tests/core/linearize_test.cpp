@@ -198,3 +198,30 @@ TEST(Linearize, ADelayBecomesItsPadeApproximation) {
     }
   }
 }
+
+namespace {
+
+// y = u^3 with no partial derivatives: linearize() differentiates it numerically.
+class Cube : public Block {
+ public:
+  Cube() {
+    add_input("u");
+    add_output("y");
+  }
+  void calc_output(const Context& ctx, int, double* y) const override {
+    y[0] = ctx.in(0) * ctx.in(0) * ctx.in(0);
+  }
+};
+
+}  // namespace
+
+TEST(Linearize, BlocksWithoutPartialsByCentralDifferences) {
+  for (double c : {0.3, 2.0, 40.0}) {
+    Diagram d;
+    d.add("Constant", "u", {{"value", c}});
+    d.add_block("cube", std::make_shared<Cube>(), "Cube");
+    d.connect("u.y", "cube.u");
+    const LinearModel lm = linearize(Model(d), {"u.y"}, {"cube.y"}, options(), start());
+    EXPECT_NEAR(lm.D[0], 3 * c * c, 1e-9 * 3 * c * c) << "u = " << c;  // forward: ~1e-8
+  }
+}
