@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
-# Fuzzes the diagram loader with libFuzzer (tests/fuzz/loader_fuzz.cpp) for a bounded time:
-# builds build-fuzz/ with clang (ASan + UBSan + libFuzzer, -O1 -g, library and target only),
-# replays tests/fuzz/regressions/, then fuzzes from a seed corpus of every diagram in diagrams/
-# and tests/bad_diagrams/. Fails on any crash, sanitizer report, leak, timeout or out-of-memory;
-# the input is left in build-fuzz/artifacts/.
+# Fuzzes what parses input with libFuzzer for a bounded time: the diagram loader
+# (tests/fuzz/loader_fuzz.cpp) and the snapshot reader (tests/fuzz/snapshot_fuzz.cpp). Builds
+# build-fuzz/ with clang (ASan + UBSan + libFuzzer, -O1 -g, library and targets only), replays
+# tests/fuzz/regressions/, then fuzzes the loader from a seed corpus of every diagram in
+# diagrams/ and tests/bad_diagrams/, and the snapshot reader from tests/fuzz/snapshot_seeds/.
+# Fails on any crash, sanitizer report, leak, timeout or out-of-memory; the input is left in
+# build-fuzz/artifacts/.
 #
-#   FUZZ_SECONDS=60   fuzzing time (default 60)
-#   FUZZ_RUNS=N       stop after N executions instead (-runs=N)
+#   FUZZ_SECONDS=60            loader fuzzing time (default 60)
+#   FUZZ_SNAPSHOT_SECONDS=20   snapshot fuzzing time (default 20)
+#   FUZZ_RUNS=N                stop each after N executions instead (-runs=N)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -19,7 +22,7 @@ mkdir -p build-fuzz
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=Debug -DBLOCKSIM_FUZZ=ON \
   -DBLOCKSIM_BUILD_TESTS=OFF -DBLOCKSIM_BUILD_BENCHMARKS=OFF > build-fuzz/configure.log 2>&1 ||
   { cat build-fuzz/configure.log; exit 1; }
-cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-$(nproc)}" --target loader_fuzz
+cmake --build build-fuzz -j"${FUZZ_BUILD_JOBS:-$(nproc)}" --target loader_fuzz snapshot_fuzz
 fuzzer=$root/build-fuzz/tests/fuzz/loader_fuzz
 
 # Scratch space: the corpus (seeds plus what the fuzzer finds) and the base directory from
@@ -52,17 +55,28 @@ if [ -e "${regressions[0]}" ]; then
   fi
 fi
 
-if [ -n "${FUZZ_RUNS:-}" ]; then limit=(-runs="$FUZZ_RUNS"); else limit=(-max_total_time="${FUZZ_SECONDS:-60}"); fi
-echo "== fuzzing: ${limit[*]}"
-log=$root/build-fuzz/fuzz.log
-status=0
-"$fuzzer" "${common[@]}" "${limit[@]}" -print_final_stats=1 \
-  -artifact_prefix="$root/build-fuzz/artifacts/" "$work/corpus" > "$log" 2>&1 || status=$?
-grep -E "^#[0-9]+[[:space:]]+(DONE|INITED)|stat::number_of_executed_units|stat::average_exec_per_sec|SUMMARY|ERROR|BUG" "$log" || true
-if [ "$status" -ne 0 ]; then
-  tail -n 60 "$log"
-  echo "fuzz: FAILED (exit $status); the input is in build-fuzz/artifacts/, the log in $log"
-  echo "minimise it: $fuzzer -minimize_crash=1 -runs=10000 build-fuzz/artifacts/crash-..."
-  exit 1
-fi
+# fuzz NAME TARGET SECONDS CORPUS...: one bounded libFuzzer run; fails the script on a finding.
+fuzz() {
+  local name=$1 target=$2 seconds=$3
+  shift 3
+  local limit
+  if [ -n "${FUZZ_RUNS:-}" ]; then limit=(-runs="$FUZZ_RUNS"); else limit=(-max_total_time="$seconds"); fi
+  echo "== fuzzing the $name: ${limit[*]}"
+  local log=$root/build-fuzz/$name.log status=0
+  "$target" "${common[@]}" "${limit[@]}" -print_final_stats=1 \
+    -artifact_prefix="$root/build-fuzz/artifacts/" "$@" > "$log" 2>&1 || status=$?
+  grep -E "^#[0-9]+[[:space:]]+(DONE|INITED)|stat::number_of_executed_units|stat::average_exec_per_sec|SUMMARY|ERROR|BUG" "$log" || true
+  if [ "$status" -ne 0 ]; then
+    tail -n 60 "$log"
+    echo "fuzz: FAILED (exit $status); the input is in build-fuzz/artifacts/, the log in $log"
+    echo "minimise it: $target -minimize_crash=1 -runs=10000 build-fuzz/artifacts/crash-..."
+    exit 1
+  fi
+}
+
+fuzz loader "$fuzzer" "${FUZZ_SECONDS:-60}" "$work/corpus"
+mkdir -p "$work/snapshots"
+cp tests/fuzz/snapshot_seeds/*.json "$work/snapshots/"
+fuzz snapshot-reader "$root/build-fuzz/tests/fuzz/snapshot_fuzz" "${FUZZ_SNAPSHOT_SECONDS:-20}" \
+  "$work/snapshots"
 echo "fuzz: ok"

@@ -31,6 +31,8 @@ add_library(blocksim SHARED
   src/jacobian_structure.cpp
   src/jacobian.cpp
   src/read_file.cpp
+  src/parquet_writer.cpp
+  src/result_files.cpp
   src/snapshot.cpp
 )
 add_library(blocksim::blocksim ALIAS blocksim)
@@ -49,6 +51,7 @@ include(GNUInstallDirs)
 add_executable(blocksim_cli cli/main.cpp cli/analysis_commands.cpp)
 set_target_properties(blocksim_cli PROPERTIES OUTPUT_NAME blocksim)
 target_link_libraries(blocksim_cli PRIVATE blocksim CLI11::CLI11 blocksim_warnings)
+target_compile_definitions(blocksim_cli PRIVATE BLOCKSIM_VERSION="${PROJECT_VERSION}")
 set_target_properties(blocksim_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # Installation: headers, library, CLI and the CMake package (not inside a Python wheel, where

@@ -1,6 +1,7 @@
 // The blocksim command-line tool.
-//   blocksim run FILE [--set NAME=VALUE]... [--sim SETTING=VALUE]... [--t-end T] [--timeout S]
-//                     [--out results.csv|.json] [--log SIG]... [--allow-plugins]
+//   blocksim run FILE [--set NAME=VALUE]... [--sim SETTING=VALUE]... [--SETTING VALUE]...
+//                     [--dt S] [--out results.csv|.json|.parquet|.npz] [--log SIG]...
+//                     [--allow-plugins]
 //                     [--save-state STATE.json] [--initial-state STATE.json] [--x0 BLOCK=V]...
 //   blocksim validate FILE...
 //   blocksim describe [TYPE] [--markdown] [--json-schema] [--simulation]
@@ -31,6 +32,7 @@
 #include "cli_common.hpp"
 #include "design_commands.hpp"  // design/cli: stepinfo, identify, deovershoot
 #include "sweep_command.hpp"    // ensemble/cli: sweep
+#include "table_flags.hpp"      // design/cli: flags from an options table
 
 namespace {
 
@@ -95,7 +97,7 @@ std::vector<std::pair<std::string, std::vector<double>>> parse_x0(
 void save_state(const Result* r, const std::string& path) {
   if (path.empty() || !r || !r->final_state) return;
   save_snapshot(*r->final_state, path);
-  std::fprintf(stderr, "saved the state at t = %.17g to %s\n", r->final_state->t, path.c_str());
+  std::fprintf(stderr, "saved the state at t = %.16g to %s\n", r->final_state->t, path.c_str());
 }
 
 // The diagram's settings, then --sim SETTING=VALUE, read and checked by the settings' table
@@ -143,17 +145,27 @@ int run(const RunArgs& a) {
   }
 }
 
+// Repeatable flags take one value per occurrence ("--set A=1 --set B=2"), so that a flag
+// before the file ("run --set Kp=20 FILE", "run --plugin lib.so FILE") leaves the file alone.
+void one_value_per_flag(CLI::App& app) {
+  for (CLI::Option* o : app.get_options())
+    if (o->nonpositional()) o->allow_extra_args(false);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    one_value_per_flag(*sub);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"blocksim: block-diagram simulation with SUNDIALS CVODE"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("blocksim ") + BLOCKSIM_VERSION);
   std::vector<std::string> plugins;
   app.add_option("--plugin", plugins, "load block types from a plugin library (repeatable)");
+  app.fallthrough();  // --plugin (and --version) anywhere on the line, also after the command
 
   std::string file, out;
   std::vector<std::string> sets, sims, log, files;
-  double t_end = 0, timeout = 0;
   RunArgs run_args;
   auto* run_cmd = app.add_subcommand("run", "simulate a diagram file");
   run_cmd->add_option("file", run_args.file, "diagram (.json)")->required();
@@ -161,10 +173,13 @@ int main(int argc, char** argv) {
                       "override: NAME=VALUE (diagram parameter) or BLOCK.PARAM=VALUE");
   run_cmd->add_option("--sim", sims,
                       "simulation setting: SETTING=VALUE (blocksim describe --simulation)");
-  run_cmd->add_option("--t-end", t_end, "final time (overrides the diagram's)");
-  run_cmd->add_option("--timeout", timeout,
-                      "wall-clock budget in seconds, 0: none (overrides the diagram's)");
-  run_cmd->add_option("--out", run_args.out, "write results: .csv or .json");
+  // Every setting of the table as a flag (--t-end, --rtol, --solver, --output-step, ...),
+  // overriding the diagram's; checked by the table like the file's "simulation" object.
+  TableFlags sim_flags(run_cmd, sim_option_table());
+  double dt = 0;
+  run_cmd->add_option("--dt", dt, "the output step (--output-step) [s]");
+  run_cmd->add_option("--out", run_args.out,
+                      "write results: .csv, .json, .parquet or .npz (by extension)");
   run_cmd->add_option("--log", log, "signals to log (\"block.port\" or \"block\")");
   run_cmd->add_flag("-q,--quiet", run_args.quiet, "no progress or summary");
   run_cmd->add_flag("--allow-plugins", run_args.allow_plugins,
@@ -196,6 +211,7 @@ int main(int argc, char** argv) {
   const auto run_analysis_command = add_analysis_commands(app);
   const auto run_sweep_command = add_sweep_command(app);
 
+  one_value_per_flag(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -206,10 +222,11 @@ int main(int argc, char** argv) {
   try {
     for (const auto& p : plugins) load_plugin(p);
     if (*run_cmd) {
-      Json settings = parse_settings(sims);  // the shortcuts are settings too
-      if (run_cmd->count("--t-end")) settings["t_end"] = t_end;
-      if (run_cmd->count("--timeout")) settings["timeout"] = timeout;
+      Json settings = parse_settings(sims);  // the flags are settings too
+      settings.update(sim_flags.values());
+      if (run_cmd->count("--dt")) settings["output_step"] = dt;
       if (!log.empty()) settings["log"] = log;
+      if (!run_args.out.empty()) check_result_path(run_args.out);  // before the run, not after
       run_args.settings = settings;
       return run(run_args);
     }

@@ -190,6 +190,7 @@ class Loader {
         if (rejected.count(it.key())) continue;
         try {
           out.parameters[it.key()] = params.value(it.key());
+        } catch (const BrokenParameter&) {  // it uses an entry reported already
         } catch (const Error& e) {
           problem("/parameters/" + token(it.key()), e.detail(), e.hint());
         }
@@ -289,6 +290,8 @@ class Loader {
     for (auto it = given.begin(); it != given.end(); ++it) {
       try {
         out[it.key()] = evaluate_param(it.value(), type.find(it.key()), params);
+      } catch (const BrokenParameter&) {  // a diagram parameter it uses, reported already
+        ok = false;
       } catch (const Error& e) {
         problem(ptr + "/" + token(it.key()), e.detail(), e.hint());
         ok = false;

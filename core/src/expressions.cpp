@@ -91,7 +91,8 @@ Json DiagramParameters::value(const std::string& name) {
     return it->second;
   }
   note_use(name);
-  if (auto it = failed_.find(name); it != failed_.end()) throw it->second;  // once per name
+  if (auto it = failed_.find(name); it != failed_.end())
+    throw BrokenParameter(it->second);  // once per name
   auto it = raw_.find(name);
   if (it == raw_.end())
     throw ParamError("", "unknown parameter \"" + name + "\"", suggestion_hint(name, names()));

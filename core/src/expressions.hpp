@@ -14,6 +14,13 @@ namespace blocksim {
 // Throws ParamError for names that would hide a built-in constant or function (pi, e, sin...).
 void check_parameter_name(const std::string& name);
 
+// Thrown when an evaluation reaches an entry that already failed (and was reported once, where
+// it is defined): callers that report problems skip it, so one bad --set is one message.
+class BrokenParameter : public ParamError {
+ public:
+  explicit BrokenParameter(const ParamError& cause) : ParamError(cause) {}
+};
+
 class DiagramParameters {
  public:
   // Values: numbers, arrays, or expression strings of other entries.

@@ -111,15 +111,6 @@ void Result::write_json(std::ostream& os) const {
   os << out.dump() << "\n";
 }
 
-void Result::write(const std::string& path) const {
-  const bool json = path.size() >= 5 && path.compare(path.size() - 5, 5, ".json") == 0;
-  if (!json) return write_csv(path);
-  std::ofstream f(path);
-  if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");
-  write_json(f);
-  if (!f) throw Error(path + ": write failed");
-}
-
 void Result::write_csv(const std::string& path) const {
   std::ofstream f(path);
   if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");

@@ -1,5 +1,5 @@
-// Shared by the CLI commands that measure step responses (design/cli, ensemble/cli): option
-// flags generated from an options table, and the default step time.
+// Shared by the CLI commands (core/cli run, design/cli, ensemble/cli): option flags generated
+// from an options table, and the default step time.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -25,6 +25,9 @@ class TableFlags {
     for (std::size_t i = 0; i < specs_->size(); ++i) {
       const ParamSpec& s = (*specs_)[i];
       Value& v = values_[i];
+      if (s.kind == ParamKind::Vector || s.kind == ParamKind::Matrix ||
+          s.kind == ParamKind::Strings)
+        continue;  // no single flag value (the commands take these as --sim NAME=[...] or so)
       std::string help = s.doc + (s.unit.empty() ? "" : " [" + s.unit + "]");
       if (s.kind == ParamKind::Boolean) {
         v.negated = defaults.at(s.name) == true;
@@ -42,7 +45,7 @@ class TableFlags {
 
   bool given(const std::string& name) const {
     for (std::size_t i = 0; i < specs_->size(); ++i)
-      if ((*specs_)[i].name == name) return values_[i].option->count() > 0;
+      if ((*specs_)[i].name == name) return values_[i].option && values_[i].option->count() > 0;
     return false;
   }
 
@@ -51,7 +54,7 @@ class TableFlags {
     for (std::size_t i = 0; i < specs_->size(); ++i) {
       const ParamSpec& s = (*specs_)[i];
       const Value& v = values_[i];
-      if (v.option->count() == 0) continue;
+      if (!v.option || v.option->count() == 0) continue;
       if (s.kind == ParamKind::Boolean) {
         out[s.name] = !v.negated;
       } else if (s.kind == ParamKind::String) {

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "blocksim/ensemble/table.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/table.hpp"
 #include "test_support.hpp"
 
 using namespace blocksim;

@@ -80,8 +80,17 @@ class Result {
   // JSON: {"t": [...], "signals": {"name": [...] (width 1) or [[...], ...]}, "events": [...],
   // "stats": {...}, "ok": bool, "error": "..."}.
   void write_json(std::ostream& os) const;
-  // By extension: ".json" writes JSON, anything else CSV.
+  // NumPy's .npz: arrays "t" and one per signal (times, or times x width), float64.
+  void write_npz(const std::string& path) const;
+  // Parquet: columns "t", then each signal element ("name" or "name[k]").
+  void write_parquet(const std::string& path) const;
+  // By extension: .csv, .json, .parquet or .npz (check_result_path); throws Error when the file
+  // cannot be written.
   void write(const std::string& path) const;
 };
+
+// Throws unless `path` can name a results file: ParamError for an extension other than .csv,
+// .json, .parquet and .npz, Error for a folder. Front ends call it before a run.
+void check_result_path(const std::string& path);
 
 }  // namespace blocksim

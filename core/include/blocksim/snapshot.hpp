@@ -53,7 +53,8 @@ Json snapshot_to_json(const Snapshot& snap);
 // Throws DiagramError naming `origin` and the JSON pointer of what is wrong.
 Snapshot snapshot_from_json(const Json& doc, const std::string& origin);
 void save_snapshot(const Snapshot& snap, const std::string& path);  // throws Error
-// Reads a file written by save_snapshot (strict JSON, size-limited); throws DiagramError.
-Snapshot load_snapshot(const std::string& path, std::size_t max_bytes = std::size_t{1} << 30);
+// Reads a file written by save_snapshot (strict JSON, at most max_bytes, 64 MiB by default as
+// for diagram files); throws DiagramError.
+Snapshot load_snapshot(const std::string& path, std::size_t max_bytes = std::size_t{64} << 20);
 
 }  // namespace blocksim

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "blocksim/ensemble/ensemble.hpp"
-#include "blocksim/ensemble/table.hpp"
+#include "blocksim/table.hpp"
 
 namespace blocksim {
 

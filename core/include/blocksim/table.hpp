@@ -1,5 +1,5 @@
-// Tables of results: named columns of numbers (NaN for a missing value) or of text, one row per
-// case, and the file formats they are written in (CSV, JSON, Parquet), chosen by extension.
+// Tables: named columns of numbers (NaN for a missing value) or of text (an ensemble's results,
+// one row per case; a run's signals, one row per time), and the Parquet writer.
 #pragma once
 
 #include <ostream>

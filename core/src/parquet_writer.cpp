@@ -27,8 +27,8 @@
 #include <string>
 #include <vector>
 
-#include "blocksim/ensemble/table.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/table.hpp"
 
 namespace blocksim {
 namespace {

@@ -1,0 +1,67 @@
+"""The CLI as users type it: --version, flags before or after the file, every setting as a flag,
+results by extension (binary formats read back by NumPy and pyarrow), and clear refusals."""
+import subprocess
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+
+E1 = str(ROOT / "diagrams" / "paper" / "e1_pid.json")
+
+
+def run(cli, *args):
+    return subprocess.run([cli, *args], capture_output=True, text=True)
+
+
+def test_version(cli):
+    r = run(cli, "--version")
+    assert r.returncode == 0 and r.stdout.strip().startswith("blocksim 0.")
+
+
+def test_flags_before_the_file_and_plugin_anywhere(cli, tmp_path):
+    out = tmp_path / "a.csv"
+    assert run(cli, "run", "--set", "Kp=20", E1, "-q", "--out", str(out)).returncode == 0
+    r = run(cli, "run", "--plugin", "no_such_lib.so", E1)
+    assert r.returncode == 2 and 'plugin "no_such_lib.so"' in r.stderr
+
+
+def test_every_setting_is_a_flag(cli, tmp_path):
+    out = tmp_path / "r.csv"
+    r = run(cli, "run", E1, "-q", "--t-end", "0.2", "--dt", "0.01", "--rtol", "1e-9",
+            "--solver", "adams", "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    t = np.genfromtxt(out, delimiter=",", names=True)["t"]
+    assert len(t) == 21 and t[-1] == pytest.approx(0.2)
+    bad = run(cli, "run", E1, "--rtol", "abc")
+    assert bad.returncode == 2 and bad.stderr.count("rtol") == 1
+    bad = run(cli, "run", E1, "--solver", "euler")
+    assert bad.returncode == 2 and "bdf, adams" in bad.stderr
+
+
+def test_results_by_extension(cli, tmp_path):
+    import pyarrow.parquet as pq
+    paths = {ext: tmp_path / f"r{ext}" for ext in (".csv", ".npz", ".parquet")}
+    for p in paths.values():
+        assert run(cli, "run", E1, "-q", "--t-end", "0.3", "--out", str(p)).returncode == 0
+    csv = np.genfromtxt(paths[".csv"], delimiter=",", names=True)
+    npz = np.load(paths[".npz"])
+    assert set(npz.files) == {"t", "ref.y", "pid.u", "motor.y", "motor.dy"}
+    assert np.array_equal(npz["t"], csv["t"]) and np.array_equal(npz["motor.y"], csv["motory"])
+    table = pq.read_table(paths[".parquet"])
+    assert table.column_names[0] == "t"
+    assert np.array_equal(table.column("motor.y").to_numpy(), csv["motory"])
+
+
+def test_bad_outputs_are_refused_before_the_run(cli, tmp_path):
+    r = run(cli, "run", E1, "--out", str(tmp_path / "r.xyz"))
+    assert r.returncode == 2 and 'unknown results format ".xyz"' in r.stderr
+    assert not (tmp_path / "r.xyz").exists()
+    r = run(cli, "run", E1, "--out", str(tmp_path))
+    assert r.returncode == 2 and "is a folder, not a file" in r.stderr
+
+
+def test_a_bad_set_value_is_one_problem(cli):
+    r = run(cli, "run", E1, "--set", "Kp=abc")
+    assert r.returncode == 2
+    assert r.stderr.count('unknown parameter "abc"') == 1, r.stderr
