@@ -72,6 +72,7 @@ void register_builtin_blocks(Registry& r) {
   r.add<SlidingModeController>();
   r.add<DelayRobustSMC>();
   r.add<StepInfo>();
+  register_simulink_aliases(r);  // after every type: an alias needs its type
 }
 
 Registry& default_registry() {

@@ -110,6 +110,8 @@ int run(const RunArgs& a) {
   if (a.allow_plugins) load.plugins = PluginPolicy::Allow;
   settings_for_compiling(a.settings, load);
   DiagramFile df = load_diagram_file(file, load);
+  if (!a.quiet)
+    for (const auto& n : df.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
   df.options = sim_options_from_json(a.settings, df.options);
   if (!a.initial_state.empty()) {
     auto snap = std::make_shared<const Snapshot>(load_snapshot(a.initial_state));
@@ -237,6 +239,7 @@ int main(int argc, char** argv) {
           LoadOptions load;
           load.plugins = PluginPolicy::Never;  // validating never runs plugin code
           const DiagramFile df = load_diagram_file(f, load);
+          for (const auto& n : df.notes) std::printf("  note: %s\n", n.c_str());
           if (df.unchecked.empty()) {
             std::printf("%s: ok\n", f.c_str());
           } else {

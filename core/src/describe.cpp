@@ -76,12 +76,32 @@ Json param_schema(const ParamSpec& s, const Json& dflt) {
   return p;
 }
 
+// The type's name, or one of its aliases.
+Json names_schema(const Registry& r, const std::string& type) {
+  const std::vector<std::string> aliases = r.aliases_of(type);
+  if (aliases.empty()) return {{"const", type}};
+  Json names = Json::array({type});
+  for (const auto& a : aliases) names.push_back(a);
+  return {{"enum", names}};
+}
+
+// "Also accepted: Simulink's TransferFcn." or "".
+std::string aliases_text(const Registry& r, const std::string& type) {
+  const std::vector<std::string> aliases = r.aliases_of(type);
+  if (aliases.empty()) return "";
+  std::string out = "Also accepted under Simulink's name";
+  out += aliases.size() > 1 ? "s " : " ";
+  for (std::size_t i = 0; i < aliases.size(); ++i) out += (i ? ", " : "") + aliases[i];
+  return out + ".";
+}
+
 }  // namespace
 
 std::string describe_text(const Registry& r, const std::string& type) {
   const BlockType& t = r.get(type);
   std::ostringstream os;
   os << t.name << ": " << t.doc << "\n";
+  if (const std::string a = aliases_text(r, t.name); !a.empty()) os << a << "\n";
   if (auto b = sample(t)) os << "with default parameters:\n" << ports_text(*b);
   os << "parameters:\n";
   for (const auto& s : t.params) {
@@ -108,6 +128,7 @@ std::string describe_markdown(const Registry& r) {
   for (const auto& name : r.names()) {
     const BlockType& t = r.get(name);
     os << "\n## " << name << "\n\n" << t.doc << "\n\n";
+    if (const std::string a = aliases_text(r, name); !a.empty()) os << a << "\n\n";
     if (auto b = sample(t)) {
       os << "| port | direction | width (default parameters) | notes |\n|---|---|---|---|\n";
       for (const auto& p : b->inputs())
@@ -183,7 +204,7 @@ Json diagram_json_schema(const Registry& r) {
          {"additionalProperties", false},
          {"properties",
           {{"name", name},
-           {"type", {{"const", type}}},
+           {"type", names_schema(r, type)},
            {"metadata", Json::object()},
            {"params",
             {{"type", "object"}, {"additionalProperties", false}, {"properties", props}}}}}});

@@ -67,6 +67,7 @@ const Block& Diagram::add(const std::string& type, const std::string& name, cons
   e.type = type;
   try {
     const BlockType& t = registry.get(type);
+    e.type = t.name;  // an alias ("TransferFcn") is stored as the type's own name
     e.params = t.normalize(params);
     e.block = t.create(params);
   } catch (Error& err) {

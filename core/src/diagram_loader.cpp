@@ -73,6 +73,7 @@ struct Session {
   std::map<std::string, std::shared_ptr<const Json>> files;  // by canonical path, read once
   long blocks = 0, instances = 0;
   std::vector<std::string> unchecked;
+  std::vector<std::string> notes;            // DiagramFile::notes
   std::vector<std::string> skipped_plugins;  // listed but not loaded (PluginPolicy::Never)
   bool refused_plugins = false;              // listed and refused (PluginPolicy::LoadedOnly)
   static constexpr std::size_t kMaxProblems = 200;
@@ -366,6 +367,9 @@ class Loader {
       failed.insert(name);
       return;
     }
+    if (const std::string* own = registry_.alias_of(type))
+      session_.notes.push_back(file_ + ":" + prefix_ + ptr + "/type: " + who + ": \"" + type +
+                               "\" is Simulink's name; loaded as " + *own);
     bool ok = true;
     const Json evaluated = evaluate_params(given, registry_.get(type), params, ptr + "/params", ok);
     if (!ok) {
@@ -669,6 +673,7 @@ DiagramFile finish(std::shared_ptr<const Json> source, const std::string& origin
                self.empty() ? std::vector<std::string>{} : std::vector<std::string>{self}, out, 0);
   if (problems.empty()) apply_block_overrides(out, block_overrides, session.registry, problems);
   out.unchecked = session.unchecked;
+  out.notes = session.notes;
   if (problems.empty() && out.unchecked.empty()) {
     try {
       if (session.options.algebraic_loops)

@@ -15,9 +15,30 @@ void Registry::add(BlockType type) {
 
 const BlockType& Registry::get(const std::string& name) const {
   auto it = types_.find(name);
-  if (it == types_.end())
-    throw DiagramError("unknown block type \"" + name + "\"", suggestion_hint(name, names()));
-  return it->second;
+  if (it != types_.end()) return it->second;
+  if (const std::string* type = alias_of(name)) return types_.at(*type);
+  std::vector<std::string> candidates = names();
+  for (const auto& kv : aliases_) candidates.push_back(kv.first);
+  throw DiagramError("unknown block type \"" + name + "\"", suggestion_hint(name, candidates));
+}
+
+void Registry::alias(const std::string& name, const std::string& type) {
+  if (contains(name)) throw DiagramError("block type name \"" + name + "\" is already registered");
+  if (!types_.count(type))
+    throw DiagramError("alias \"" + name + "\" of an unknown block type \"" + type + "\"");
+  aliases_.emplace(name, type);
+}
+
+const std::string* Registry::alias_of(const std::string& name) const {
+  const auto it = aliases_.find(name);
+  return it == aliases_.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> Registry::aliases_of(const std::string& type) const {
+  std::vector<std::string> out;
+  for (const auto& kv : aliases_)
+    if (kv.second == type) out.push_back(kv.first);
+  return out;
 }
 
 std::vector<std::string> Registry::names() const {

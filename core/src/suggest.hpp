@@ -27,10 +27,15 @@ class SuggestionBudget {
 // False once this thread's SuggestionBudget is spent: callers can skip gathering candidates.
 bool suggestions_available();
 
-// The candidate closest to `name` by edit distance, or "" when none is plausibly meant.
+// The candidates closest to `name` by edit distance (all of those at the least distance, or
+// every one `name` is a prefix of), in their order; empty when none is plausibly meant.
+std::vector<std::string> closest_matches(const std::string& name,
+                                         const std::vector<std::string>& candidates);
+// The first of closest_matches(), or "".
 std::string closest_match(const std::string& name, const std::vector<std::string>& candidates);
 
-// ". Hint: did you mean \"x\"?"-ready text: `did you mean "x"?`, or a list of the valid names.
+// ". Hint: did you mean \"x\"?"-ready text: `did you mean "x" or "y"?` (every closest
+// candidate), or a list of the valid names (up to 60).
 std::string suggestion_hint(const std::string& name, const std::vector<std::string>& candidates);
 
 }  // namespace blocksim

@@ -5,6 +5,7 @@ import json
 import os
 import shutil
 import subprocess
+import warnings
 from typing import Any, Iterable, Mapping
 
 from . import _core
@@ -32,8 +33,13 @@ class Diagram:
 
     # --- building ---
     def add(self, type: str, name: str, **params) -> str:
-        """Add a block of a registered type; returns its name."""
+        """Add a block of a registered type (``blocksim.block_types()`` lists them,
+        ``blocksim.describe(type)`` documents one; Simulink's names such as "TransferFcn" are
+        accepted with a warning); returns its name."""
         self._d.add(type, name, params)
+        if self._d.block_type(name) != type:
+            warnings.warn(f'"{type}" is Simulink\'s name; added as {self._d.block_type(name)}',
+                          stacklevel=2)
         self._source = None
         return name
 
@@ -202,6 +208,8 @@ def load(source: str | os.PathLike | Mapping, overrides: Mapping[str, Any] | Non
 
 
 def _from_core(core, options, info) -> Diagram:
+    for note in info.get("notes", ()):  # e.g. a Simulink name, loaded as blocksim's
+        warnings.warn(note, stacklevel=3)
     d = Diagram(info["description"])
     d._d = core
     d.options = options

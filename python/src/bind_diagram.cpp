@@ -46,6 +46,7 @@ py::tuple file_tuple(DiagramFile f) {
   info["plugins"] = f.plugins;
   info["path"] = f.path;
   info["source"] = from_json(*f.source);
+  info["notes"] = f.notes;
   return py::make_tuple(std::move(f.diagram), from_json(options_json(f.options)), info);
 }
 

@@ -31,7 +31,8 @@ TEST(DiagramErrors, UnknownBlockAndPort) {
   EXPECT_THROW_MSG(d.connect("g.out", "s.u1"), DiagramError,
                    "block \"g\" (type Gain): no output port \"out\"");
   EXPECT_THROW_MSG(d.connect("g.y", "s.u3"), DiagramError,
-                   "block \"s\" (type Sum): no input port \"u3\"", "did you mean \"u1\"?");
+                   "block \"s\" (type Sum): no input port \"u3\"",
+                   "did you mean \"u1\" or \"u2\"?");
   EXPECT_THROW_MSG(d.connect("g.y", "s"), DiagramError, "has 2 input ports, name one");
 }
 

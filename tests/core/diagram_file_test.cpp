@@ -87,7 +87,7 @@ TEST(DiagramFile, ParameterAndBlockOverrides) {
   const Result later = run_file(path, {parse_override("u.time=1")});
   EXPECT_EQ(later.at("lag1/lag.y", 0.9), 0.0);
   EXPECT_THROW_MSG(run_file(path, {parse_override("tau3=1")}), DiagramError,
-                   "no parameter \"tau3\" to set", "did you mean \"tau1\"?");
+                   "no parameter \"tau3\" to set", "did you mean \"tau1\" or \"tau2\"?");
   EXPECT_THROW_MSG(run_file(path, {parse_override("u.tim=1")}), DiagramError, "--set u.tim",
                    "did you mean \"time\"?");
   EXPECT_THROW_MSG(parse_override("novalue"), ParamError, "expected NAME=VALUE");

@@ -62,6 +62,9 @@ struct DiagramFile {
   std::string base_dir;              // where its relative "file" references resolve from
   // With PluginPolicy::Never: what could not be checked without loading plugins.
   std::vector<std::string> unchecked;
+  // What loaded but is worth telling ("FILE:/blocks/2/type: block "motor": "TransferFcn" is
+  // Simulink's name, loaded as TransferFunction"); front ends show them.
+  std::vector<std::string> notes;
   // The top document as parsed: load_diagram_json(*source, path, ...) with other overrides
   // re-evaluates the parameters without reading the file again.
   std::shared_ptr<const Json> source;

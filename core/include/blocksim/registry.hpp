@@ -50,13 +50,26 @@ class Registry {
   // Throws DiagramError when the name is taken.
   void add(BlockType type);
 
-  bool contains(const std::string& name) const { return types_.count(name) != 0; }
+  // A second name for a registered type (Simulink's, e.g. "TransferFcn" for
+  // "TransferFunction"): get() and contains() accept it, a diagram stores the type's own name,
+  // and loading a file that uses it notes the difference (DiagramFile::notes). Throws
+  // DiagramError when the name is taken or the type is not registered.
+  void alias(const std::string& name, const std::string& type);
+  // The type an alias stands for, or nullptr when `name` is no alias.
+  const std::string* alias_of(const std::string& name) const;
+  // The aliases of a type, sorted.
+  std::vector<std::string> aliases_of(const std::string& type) const;
+
+  bool contains(const std::string& name) const {
+    return types_.count(name) != 0 || aliases_.count(name) != 0;
+  }
   // Throws DiagramError with a "did you mean" hint for an unknown name.
   const BlockType& get(const std::string& name) const;
-  std::vector<std::string> names() const;
+  std::vector<std::string> names() const;  // the types' own names, not the aliases
 
  private:
   std::map<std::string, BlockType> types_;
+  std::map<std::string, std::string> aliases_;  // alias -> type
 };
 
 // The process-wide registry: Inport, Outport and every built-in block. Declared by the engine,
