@@ -11,6 +11,8 @@
 #include "blocksim/blocks/gain.hpp"
 #include "blocksim/blocks/hit_crossing.hpp"
 #include "blocksim/blocks/integrator.hpp"
+#include "blocksim/blocks/lookup_1d.hpp"
+#include "blocksim/blocks/lookup_2d.hpp"
 #include "blocksim/blocks/mux.hpp"
 #include "blocksim/blocks/output_predictor.hpp"
 #include "blocksim/blocks/pid.hpp"
@@ -72,6 +74,9 @@ void register_builtin_blocks(Registry& r) {
   r.add<SlidingModeController>();
   r.add<DelayRobustSMC>();
   r.add<StepInfo>();
+  // Issue 15, part 1.
+  r.add<Lookup1D>();
+  r.add<Lookup2D>();
 }
 
 Registry& default_registry() {

@@ -390,6 +390,43 @@ TEST(Partials, TimeTableAndDisturbanceSourceFeedingAnIntegrator) {
   check_partials(d, {0.3, 0.8}, "sources");
 }
 
+TEST(Partials, LookupTablesInsideClippedAndExtrapolated) {
+  const Json bp = {-1.0, 0.0, 0.5, 2.0}, v = {1.0, -0.5, 2.0, 0.0};
+  for (const char* method : {"linear", "cubic"})
+    for (const char* ex : {"clip", "linear"}) {
+      const Json p = {{"breakpoints", bp}, {"table", v}, {"method", method}, {"extrapolation", ex}};
+      const std::string what = std::string("lookup1d ") + method + "/" + ex;
+      check_partials(loop_through("Lookup1D", p, 0.3), {0.2, 0.7}, what + " inside");
+      check_partials(loop_through("Lookup1D", p, 3.0, 0.1), {0.2}, what + " above");
+      check_partials(loop_through("Lookup1D", p, -2.0, 0.1), {0.2}, what + " below");
+    }
+  // Nearest from 0.3 with x' = sine + y, away from the midpoint 0.25 (with x' = sine - y the
+  // jump there is a sliding mode, which chatters).
+  check_partials(
+      loop_through("Lookup1D", {{"breakpoints", bp}, {"table", v}, {"method", "nearest"}}, 0.3,
+                   -1.0),
+      {0.2}, "lookup1d nearest");
+  for (const char* method : {"linear", "nearest"})
+    for (const Json& x0 : {Json{0.3, 0.2}, Json{3.0, -2.0}}) {
+      Diagram d;
+      d.add("Integrator", "x", {{"x0", x0}});
+      d.add("Demux", "dm", {{"widths", {1.0, 1.0}}});
+      d.add("Lookup2D", "lut",
+            {{"row_breakpoints", {-1.0, 0.0, 1.0}},
+             {"column_breakpoints", {-0.5, 0.5, 1.5}},
+             {"table", {{1.0, 2.0, -1.0}, {0.0, 3.0, 1.0}, {2.5, -0.5, 0.0}}},
+             {"method", method},
+             {"extrapolation", std::string(method) == "linear" ? "linear" : "clip"}});
+      d.add("Gain", "g", {{"k", {{-0.2}, {0.1}}}});
+      d.connect("x.y", "dm.u");
+      d.connect("dm.y1", "lut.u1");
+      d.connect("dm.y2", "lut.u2");
+      d.connect("lut.y", "g.u");
+      d.connect("g.y", "x.u");
+      check_partials(d, {0.1}, std::string("lookup2d ") + method + " from " + x0.dump());
+    }
+}
+
 // Every registered type, built with its defaults (or, where a default is not valid, minimal
 // parameters) and a few variants that change the pattern: it gives its partials, or its
 // pattern is empty (it depends on nothing at the same instant).
@@ -403,6 +440,11 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
   // Parameters for types whose defaults are not a valid block.
   const std::map<std::string, Json> minimal = {
       {"TimeTable", {{"time", {0.0, 1.0}}, {"values", {0.0, 1.0}}}},
+      {"Lookup1D", {{"breakpoints", {0.0, 1.0}}, {"table", {0.0, 1.0}}}},
+      {"Lookup2D",
+       {{"row_breakpoints", {0.0, 1.0}},
+        {"column_breakpoints", {0.0, 1.0}},
+        {"table", {{0.0, 1.0}, {1.0, 2.0}}}}},
       {"UnitDelay", {{"sample_time", 0.1}}},
       {"ZeroOrderHold", {{"sample_time", 0.1}}},
   };
@@ -418,6 +460,17 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"TransportDelay", {{"delay", 0.0}}},
       {"OutputPredictor", {{"delay", 0.5}}},
       {"QuadraticMap", {{"lower", 0.0}}},
+      {"Lookup1D",
+       {{"breakpoints", {0.0, 1.0, 2.0}},
+        {"table", {0.0, 1.0, 0.0}},
+        {"method", "cubic"},
+        {"extrapolation", "linear"},
+        {"width", 2}}},
+      {"Lookup2D",
+       {{"row_breakpoints", {0.0, 1.0}},
+        {"column_breakpoints", {0.0, 1.0}},
+        {"table", {{0.0, 1.0}, {1.0, 2.0}}},
+        {"method", "nearest"}}},
       {"SlidingModeController", {{"w_n", 1.0}, {"zeta", 1.0}, {"lambda", 1.0}, {"boundary", 0.0}}},
       {"BallScrewActuator", {{"v_max", 10.0}}},
   };
