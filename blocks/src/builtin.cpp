@@ -7,6 +7,9 @@
 #include "blocksim/blocks/delay_robust_smc.hpp"
 #include "blocksim/blocks/demux.hpp"
 #include "blocksim/blocks/derivative.hpp"
+#include "blocksim/blocks/discrete_integrator.hpp"
+#include "blocksim/blocks/discrete_state_space.hpp"
+#include "blocksim/blocks/discrete_transfer_function.hpp"
 #include "blocksim/blocks/disturbance_source.hpp"
 #include "blocksim/blocks/gain.hpp"
 #include "blocksim/blocks/hit_crossing.hpp"
@@ -77,6 +80,9 @@ void register_builtin_blocks(Registry& r) {
   // Issue 15, part 1.
   r.add<Lookup1D>();
   r.add<Lookup2D>();
+  r.add<DiscreteTransferFunction>();
+  r.add<DiscreteStateSpace>();
+  r.add<DiscreteIntegrator>();
 }
 
 Registry& default_registry() {

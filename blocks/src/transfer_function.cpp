@@ -2,14 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace blocksim {
 
-LinearSystem realize_transfer_function(std::vector<double> num, const std::vector<double>& den) {
+LinearSystem realize_transfer_function(std::vector<double> num, const std::vector<double>& den,
+                                       bool discrete) {
+  const std::string var = discrete ? "z" : "s";
   if (den.empty()) throw ParamError("den", "must have at least one coefficient");
   if (den[0] == 0.0)
     throw ParamError("den", "leading coefficient is zero",
-                     "write den in descending powers of s without leading zeros");
+                     "write den in descending powers of " + var + " without leading zeros");
   while (num.size() > 1 && num[0] == 0.0) num.erase(num.begin());
   if (num.empty()) throw ParamError("num", "must have at least one coefficient");
   const int n = static_cast<int>(den.size()) - 1;
@@ -18,7 +21,9 @@ LinearSystem realize_transfer_function(std::vector<double> num, const std::vecto
     throw ParamError("num",
                      "improper transfer function: degree of num (" + std::to_string(m) +
                          ") exceeds degree of den (" + std::to_string(n) + ")",
-                     "add poles, e.g. a fast filter 1/(tau s + 1)");
+                     discrete ? "a causal system needs deg num <= deg den: multiply den by a "
+                                "power of z (a delay)"
+                              : "add poles, e.g. a fast filter 1/(tau s + 1)");
   // Normalise: a_i = den_i / den_0, b padded to n + 1 coefficients.
   std::vector<double> a(n + 1), b(n + 1, 0.0);
   for (int i = 0; i <= n; ++i) a[i] = den[i] / den[0];

@@ -446,6 +446,9 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
         {"column_breakpoints", {0.0, 1.0}},
         {"table", {{0.0, 1.0}, {1.0, 2.0}}}}},
       {"UnitDelay", {{"sample_time", 0.1}}},
+      {"DiscreteTransferFunction", {{"sample_time", 0.1}}},
+      {"DiscreteStateSpace", {{"sample_time", 0.1}}},
+      {"DiscreteIntegrator", {{"sample_time", 0.1}}},
       {"ZeroOrderHold", {{"sample_time", 0.1}}},
   };
   const std::vector<std::pair<std::string, Json>> variants = {

@@ -49,7 +49,10 @@ class TransferFunction : public Block {
   double cb_ = 0.0;               // C B
 };
 
-// Controllable canonical realisation of num/den (normalised by den[0]); throws ParamError.
-LinearSystem realize_transfer_function(std::vector<double> num, const std::vector<double>& den);
+// Controllable canonical realisation of num/den (normalised by den[0]); throws ParamError. The
+// same matrices realise a transfer function in z (x[k+1] = A x[k] + B u[k]): `discrete` only
+// words the messages for z.
+LinearSystem realize_transfer_function(std::vector<double> num, const std::vector<double>& den,
+                                       bool discrete = false);
 
 }  // namespace blocksim
