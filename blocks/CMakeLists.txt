@@ -7,7 +7,7 @@ add_library(blocksim_blocks_objects OBJECT ${BLOCKSIM_BLOCK_SOURCES})
 target_include_directories(blocksim_blocks_objects PRIVATE
   ${CMAKE_CURRENT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/core/include)
 target_link_libraries(blocksim_blocks_objects PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json
-                      blocksim_warnings)
+                      muparser::muparser blocksim_warnings)  # muparser: the Fcn block
 target_sources(blocksim PRIVATE $<TARGET_OBJECTS:blocksim_blocks_objects>)
 
 # blocksim::blocks: the block classes' headers, for code that uses a built-in block as a C++ type

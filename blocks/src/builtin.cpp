@@ -11,6 +11,7 @@
 #include "blocksim/blocks/discrete_state_space.hpp"
 #include "blocksim/blocks/discrete_transfer_function.hpp"
 #include "blocksim/blocks/disturbance_source.hpp"
+#include "blocksim/blocks/fcn.hpp"
 #include "blocksim/blocks/gain.hpp"
 #include "blocksim/blocks/hit_crossing.hpp"
 #include "blocksim/blocks/integrator.hpp"
@@ -83,6 +84,7 @@ void register_builtin_blocks(Registry& r) {
   r.add<DiscreteTransferFunction>();
   r.add<DiscreteStateSpace>();
   r.add<DiscreteIntegrator>();
+  r.add<Fcn>();
 }
 
 Registry& default_registry() {

@@ -436,6 +436,9 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"StepInfo",
        "an observer: its outputs are running extremes and level times of u kept in its Work, "
        "differentiated numerically if anything ever reads them"},
+      {"Fcn",
+       "a run-time expression (muParser): no symbolic derivative, differentiated numerically "
+       "along the colouring directions"},
   };
   // Parameters for types whose defaults are not a valid block.
   const std::map<std::string, Json> minimal = {
@@ -449,6 +452,7 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"DiscreteTransferFunction", {{"sample_time", 0.1}}},
       {"DiscreteStateSpace", {{"sample_time", 0.1}}},
       {"DiscreteIntegrator", {{"sample_time", 0.1}}},
+      {"Fcn", {{"expr", "sin(u) * t"}}},
       {"ZeroOrderHold", {{"sample_time", 0.1}}},
   };
   const std::vector<std::pair<std::string, Json>> variants = {
