@@ -38,6 +38,7 @@
 #include "blocksim/blocks/transfer_function.hpp"
 #include "blocksim/blocks/transport_delay.hpp"
 #include "blocksim/blocks/unit_delay.hpp"
+#include "blocksim/blocks/variable_transport_delay.hpp"
 #include "blocksim/blocks/zero_order_hold.hpp"
 #include "blocksim/registry.hpp"
 #include "blocksim/subsystem.hpp"
@@ -85,6 +86,7 @@ void register_builtin_blocks(Registry& r) {
   r.add<DiscreteStateSpace>();
   r.add<DiscreteIntegrator>();
   r.add<Fcn>();
+  r.add<VariableTransportDelay>();
 }
 
 Registry& default_registry() {

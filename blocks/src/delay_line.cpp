@@ -50,31 +50,37 @@ double DelayLine::slope_at(std::size_t i, int k) const {
   return 0.0;
 }
 
-void DelayLine::value(double tq, bool cubic, double* out) const {
+void DelayLine::value(double tq, bool cubic, double* out, double* slope) const {
   const std::size_t n = t_.size();
   // i: the last point with t_i <= tq (the post-jump point at a jump).
   const auto it = std::upper_bound(t_.begin(), t_.end(), tq);
-  if (it == t_.begin()) {
-    for (int k = 0; k < width_; ++k) out[k] = u(0, k);
+  if (it == t_.begin() || it == t_.end()) {  // clamped to the first or last point
+    const std::size_t i = it == t_.begin() ? 0 : n - 1;
+    for (int k = 0; k < width_; ++k) out[k] = u(i, k);
+    if (slope) std::fill(slope, slope + width_, 0.0);
     return;
   }
   const std::size_t i = static_cast<std::size_t>(it - t_.begin()) - 1;
-  if (i + 1 >= n) {
-    for (int k = 0; k < width_; ++k) out[k] = u(i, k);
-    return;
-  }
   const double h = t_[i + 1] - t_[i];
   const double s = (tq - t_[i]) / h;
   if (!cubic) {
-    for (int k = 0; k < width_; ++k) out[k] = u(i, k) + s * (u(i + 1, k) - u(i, k));
+    for (int k = 0; k < width_; ++k) {
+      out[k] = u(i, k) + s * (u(i + 1, k) - u(i, k));
+      if (slope) slope[k] = (u(i + 1, k) - u(i, k)) / h;
+    }
     return;
   }
   const double s2 = s * s, s3 = s2 * s;
   const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
                h11 = s3 - s2;
-  for (int k = 0; k < width_; ++k)
-    out[k] =
-        h00 * u(i, k) + h10 * h * slope_at(i, k) + h01 * u(i + 1, k) + h11 * h * slope_at(i + 1, k);
+  for (int k = 0; k < width_; ++k) {
+    const double m0 = h * slope_at(i, k), m1 = h * slope_at(i + 1, k);
+    out[k] = h00 * u(i, k) + h10 * m0 + h01 * u(i + 1, k) + h11 * m1;
+    if (slope)  // d/dtq of the Hermite basis, over h
+      slope[k] = ((6 * s2 - 6 * s) * (u(i, k) - u(i + 1, k)) + (3 * s2 - 4 * s + 1) * m0 +
+                  (3 * s2 - 2 * s) * m1) /
+                 h;
+  }
 }
 
 void DelayLine::left_value(double tj, double* out) const {

@@ -427,6 +427,29 @@ TEST(Partials, LookupTablesInsideClippedAndExtrapolated) {
     }
 }
 
+TEST(Partials, VariableTransportDelayWithAStateDependentDelay) {
+  // x' = -0.5 x + u(t - d), d = 0.4 + 0.2 x: dy/dd = -u'(t - d) reaches x through d.
+  Diagram d;
+  d.add("Sine", "src", {{"frequency", 1.5}});
+  d.add("Integrator", "x", {{"x0", {0.5}}});
+  d.add("Gain", "k", {{"k", 0.2}});
+  d.add("Constant", "c", {{"value", {0.4}}});
+  d.add("Sum", "dsum", {{"signs", "++"}});
+  d.add("VariableTransportDelay", "vtd", {{"max_delay", 1.0}});
+  d.add("Gain", "damp", {{"k", -0.5}});
+  d.add("Sum", "s", {{"signs", "++"}});
+  d.connect("src.y", "vtd.u");
+  d.connect("x.y", "k.u");
+  d.connect("k.y", "dsum.u1");
+  d.connect("c.y", "dsum.u2");
+  d.connect("dsum.y", "vtd.d");
+  d.connect("x.y", "damp.u");
+  d.connect("damp.y", "s.u1");
+  d.connect("vtd.y", "s.u2");
+  d.connect("s.y", "x.u");
+  check_partials(d, {1.3, 2.1}, "variable transport delay");
+}
+
 // Every registered type, built with its defaults (or, where a default is not valid, minimal
 // parameters) and a few variants that change the pattern: it gives its partials, or its
 // pattern is empty (it depends on nothing at the same instant).
@@ -465,6 +488,7 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"TransferFunction", {{"num", {1.0, 2.0}}, {"den", {1.0, 1.0}}}},
       {"StateSpace", {{"A", Json::array()}, {"D", {{2.0}}}}},
       {"TransportDelay", {{"delay", 0.0}}},
+      {"VariableTransportDelay", {{"width", 2}, {"interpolation", "linear"}}},
       {"OutputPredictor", {{"delay", 0.5}}},
       {"QuadraticMap", {{"lower", 0.0}}},
       {"Lookup1D",

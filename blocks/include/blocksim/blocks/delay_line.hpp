@@ -23,8 +23,10 @@ class DelayLine {
 
   // Appends a point; `slope` may be nullptr (then it is estimated). Times must not decrease.
   void push(double t, const double* value, const double* slope = nullptr);
-  // Value at tq (clamped to the recorded range), right-continuous at jumps.
-  void value(double tq, bool cubic, double* out) const;
+  // Value at tq (clamped to the recorded range), right-continuous at jumps; when slope is not
+  // null, also the interpolant's derivative with respect to tq (0 outside the range); slope may
+  // be out (then it holds the slope).
+  void value(double tq, bool cubic, double* out, double* slope = nullptr) const;
   // The value just before time tj (the pre-jump value when a jump is recorded at tj).
   void left_value(double tj, double* out) const;
   // Drops points older than t_keep, keeping the two before it that interpolation still needs.
