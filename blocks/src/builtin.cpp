@@ -12,6 +12,7 @@
 #include "blocksim/blocks/discrete_transfer_function.hpp"
 #include "blocksim/blocks/disturbance_source.hpp"
 #include "blocksim/blocks/fcn.hpp"
+#include "blocksim/blocks/from_table.hpp"
 #include "blocksim/blocks/gain.hpp"
 #include "blocksim/blocks/hit_crossing.hpp"
 #include "blocksim/blocks/integrator.hpp"
@@ -87,6 +88,7 @@ void register_builtin_blocks(Registry& r) {
   r.add<DiscreteIntegrator>();
   r.add<Fcn>();
   r.add<VariableTransportDelay>();
+  r.add<FromTable>();
 }
 
 Registry& default_registry() {

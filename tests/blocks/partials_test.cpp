@@ -476,6 +476,7 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"DiscreteStateSpace", {{"sample_time", 0.1}}},
       {"DiscreteIntegrator", {{"sample_time", 0.1}}},
       {"Fcn", {{"expr", "sin(u) * t"}}},
+      {"FromTable", {{"time", {0.0, 1.0}}, {"values", {0.0, 1.0}}}},
       {"ZeroOrderHold", {{"sample_time", 0.1}}},
   };
   const std::vector<std::pair<std::string, Json>> variants = {
