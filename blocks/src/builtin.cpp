@@ -36,6 +36,7 @@
 #include "blocksim/blocks/step_info.hpp"
 #include "blocksim/blocks/sum.hpp"
 #include "blocksim/blocks/time_table.hpp"
+#include "blocksim/blocks/to_file.hpp"
 #include "blocksim/blocks/transfer_function.hpp"
 #include "blocksim/blocks/transport_delay.hpp"
 #include "blocksim/blocks/unit_delay.hpp"
@@ -89,6 +90,7 @@ void register_builtin_blocks(Registry& r) {
   r.add<Fcn>();
   r.add<VariableTransportDelay>();
   r.add<FromTable>();
+  r.add<ToFile>();
 }
 
 Registry& default_registry() {

@@ -477,6 +477,7 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"DiscreteIntegrator", {{"sample_time", 0.1}}},
       {"Fcn", {{"expr", "sin(u) * t"}}},
       {"FromTable", {{"time", {0.0, 1.0}}, {"values", {0.0, 1.0}}}},
+      {"ToFile", {{"file", "unused.csv"}}},
       {"ZeroOrderHold", {{"sample_time", 0.1}}},
   };
   const std::vector<std::pair<std::string, Json>> variants = {
