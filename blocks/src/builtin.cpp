@@ -7,10 +7,17 @@
 #include "blocksim/blocks/delay_robust_smc.hpp"
 #include "blocksim/blocks/demux.hpp"
 #include "blocksim/blocks/derivative.hpp"
+#include "blocksim/blocks/discrete_integrator.hpp"
+#include "blocksim/blocks/discrete_state_space.hpp"
+#include "blocksim/blocks/discrete_transfer_function.hpp"
 #include "blocksim/blocks/disturbance_source.hpp"
+#include "blocksim/blocks/fcn.hpp"
+#include "blocksim/blocks/from_table.hpp"
 #include "blocksim/blocks/gain.hpp"
 #include "blocksim/blocks/hit_crossing.hpp"
 #include "blocksim/blocks/integrator.hpp"
+#include "blocksim/blocks/lookup_1d.hpp"
+#include "blocksim/blocks/lookup_2d.hpp"
 #include "blocksim/blocks/mux.hpp"
 #include "blocksim/blocks/output_predictor.hpp"
 #include "blocksim/blocks/pid.hpp"
@@ -29,9 +36,11 @@
 #include "blocksim/blocks/step_info.hpp"
 #include "blocksim/blocks/sum.hpp"
 #include "blocksim/blocks/time_table.hpp"
+#include "blocksim/blocks/to_file.hpp"
 #include "blocksim/blocks/transfer_function.hpp"
 #include "blocksim/blocks/transport_delay.hpp"
 #include "blocksim/blocks/unit_delay.hpp"
+#include "blocksim/blocks/variable_transport_delay.hpp"
 #include "blocksim/blocks/zero_order_hold.hpp"
 #include "blocksim/registry.hpp"
 #include "blocksim/subsystem.hpp"
@@ -72,6 +81,15 @@ void register_builtin_blocks(Registry& r) {
   r.add<SlidingModeController>();
   r.add<DelayRobustSMC>();
   r.add<StepInfo>();
+  r.add<Lookup1D>();
+  r.add<Lookup2D>();
+  r.add<DiscreteTransferFunction>();
+  r.add<DiscreteStateSpace>();
+  r.add<DiscreteIntegrator>();
+  r.add<Fcn>();
+  r.add<VariableTransportDelay>();
+  r.add<FromTable>();
+  r.add<ToFile>();
   register_simulink_aliases(r);  // after every type: an alias needs its type
 }
 

@@ -23,7 +23,12 @@ void register_simulink_aliases(Registry& r) {
       {"HitCross", "HitCrossing"},          // BlockType of "Hit Crossing"
       {"ToWorkspace", "Recorder"},          // a probe whose signal is logged
       {"Scope", "Recorder"},                //
-      {"FromWorkspace", "TimeTable"},       // a signal given by breakpoints
+      {"FromWorkspace", "FromTable"},       // a signal from arrays or a file
+      {"Lookup_n-D", "Lookup1D"},           // BlockType of "1-D Lookup Table"
+      {"Lookup", "Lookup1D"},               // the older "Lookup Table"
+      {"Lookup2", "Lookup2D"},              // the older "Lookup Table (2-D)"
+      {"DiscreteTransferFcn", "DiscreteTransferFunction"},
+      {"MATLABFcn", "Fcn"},  // "Interpreted MATLAB Function": an expression
   };
   for (const auto& a : kAliases) r.alias(a.simulink, a.type);
 }
