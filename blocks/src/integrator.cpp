@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "support.hpp"
+#include "blocksim/blocks/switching.hpp"
 
 namespace blocksim {
 
@@ -59,8 +59,8 @@ Integrator::Integrator(const Params& p)
   if (limited_) add_discrete_states(std::vector<double>(width_, 0.0));
   if (reset_ != Reset::None) side_ = add_discrete_states({0.0});
   for (int k = 0; k < width_; ++k) {
-    if (has_upper_) add_zero_crossing(support::element_name("upper", k, width_));
-    if (has_lower_) add_zero_crossing(support::element_name("lower", k, width_));
+    if (has_upper_) add_zero_crossing(switching::element_name("upper", k, width_));
+    if (has_lower_) add_zero_crossing(switching::element_name("lower", k, width_));
   }
   if (reset_ != Reset::None) add_zero_crossing("reset");
   declare_diagonal(Of::output(0), Wrt::state(0), width_);      // dy/dx = 1
@@ -99,12 +99,13 @@ void Integrator::calc_zero_crossings(const Context& ctx, double* g) const {
     for (int k = 0; k < width_; ++k) {
       double* gk = g + k * per_;
       if (has_upper_)
-        *gk++ = m[k] > 0 ? support::tie(u[k], 1.0) : support::tie(x[k] - upper_, -1.0);
-      if (has_lower_) *gk = m[k] < 0 ? support::tie(u[k], -1.0) : support::tie(x[k] - lower_, 1.0);
+        *gk++ = m[k] > 0 ? switching::tie(u[k], 1.0) : switching::tie(x[k] - upper_, -1.0);
+      if (has_lower_)
+        *gk = m[k] < 0 ? switching::tie(u[k], -1.0) : switching::tie(x[k] - lower_, 1.0);
     }
   }
   // r = 0 counts as the non-positive side, so landing exactly on 0 from above is an edge too.
-  if (reset_ != Reset::None) g[width_ * per_] = support::tie(ctx.in(1), -1.0);
+  if (reset_ != Reset::None) g[width_ * per_] = switching::tie(ctx.in(1), -1.0);
 }
 
 int Integrator::limit_mode(double x, double u, int m) const {
@@ -154,11 +155,11 @@ void Integrator::initialize(EventContext& ctx) const {
 double Integrator::next_time_event(const Context& ctx) const {
   const double* xd = ctx.xd();
   if (reset_ != Reset::None && (ctx.in(1) > 0 ? 1.0 : 0.0) != xd[side_])
-    return support::refresh_time(ctx.time());
+    return switching::refresh_time(ctx.time());
   if (limited_) {
     const double* u = ctx.input(0);
     for (int k = 0; k < width_; ++k)
-      if (!mode_agrees(static_cast<int>(xd[k]), u[k])) return support::refresh_time(ctx.time());
+      if (!mode_agrees(static_cast<int>(xd[k]), u[k])) return switching::refresh_time(ctx.time());
   }
   return kInfinity;
 }

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "support.hpp"
+#include "blocksim/errors.hpp"
 
 namespace blocksim {
 namespace {

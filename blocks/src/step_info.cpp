@@ -3,7 +3,7 @@
 #include <cmath>
 #include <optional>
 
-#include "support.hpp"
+#include "blocksim/blocks/switching.hpp"
 
 namespace blocksim {
 
@@ -163,7 +163,7 @@ void StepInfo::calc_zero_crossings(const Context& ctx, double* g) const {
   double d[kModes];
   distances(ctx, d);
   const double* xd = ctx.xd();
-  for (int i = 0; i < kModes; ++i) g[i] = support::tie(d[i], xd[i]);
+  for (int i = 0; i < kModes; ++i) g[i] = switching::tie(d[i], xd[i]);
 }
 
 void StepInfo::initialize(EventContext& ctx) const {
@@ -233,7 +233,7 @@ double StepInfo::next_time_event(const Context& ctx) const {
   distances(ctx, d);
   for (int i = 0; i < kModes; ++i)
     if ((d[i] > 0 && xd[i] < 0) || (d[i] < 0 && xd[i] > 0))
-      return support::refresh_time(ctx.time());  // a jump carried u past a level
+      return switching::refresh_time(ctx.time());  // a jump carried u past a level
   return kInfinity;
 }
 

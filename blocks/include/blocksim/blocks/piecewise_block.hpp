@@ -8,27 +8,24 @@
 // finite, named switching point has a zero crossing per element, u - hi first, then u - lo
 // ("hi (rising)": u went above hi), which locates it to solver tolerance and switches the mode.
 // The initial mode is set from the input in initialize(); when u jumps at another block's event, a
-// mode refresh (a time event at that instant) corrects it. See blocks/src/support.hpp for the tie
-// rule and the refresh.
+// mode refresh (a time event at that instant) corrects it. See blocksim/blocks/switching.hpp for
+// the tie rule and the refresh.
 //
-// Ties (u exactly on a switching point) follow one of two rules:
-//   Ties::Keep   the current mode stays if it is one of the two adjacent modes (hysteresis-free
-//                holding: Saturation, DeadZone, Abs);
-//   Ties::Middle u = lo = hi is a mode of its own, mode 0 (Sign). A zero crossing then watches
-//                only the side the mode is on: u - hi while the mode is <= 0, u - lo while it is
-//                >= 0, so that leaving 0 either way, or passing through it, fires one crossing.
+// Ties (u exactly on a switching point) follow switching::Ties: Keep (Saturation, DeadZone, Abs)
+// or Middle (Sign: u = lo = hi is mode 0 of its own).
 //
 // A derived block says what is particular to it: its switching points (in the constructor) and
 // its branch formulas (calc_output, reading the modes from ctx.xd()).
 #pragma once
 
 #include "blocksim/block.hpp"
+#include "blocksim/blocks/switching.hpp"
 
 namespace blocksim {
 
 class PiecewiseBlock : public Block {
  public:
-  enum class Ties { Keep, Middle };
+  using Ties = switching::Ties;
   struct Switching {
     double lo, hi;        // lo <= hi; an infinite one has no zero crossing
     const char* lo_name;  // zero-crossing name; nullptr: no zero crossing for lo
@@ -51,11 +48,7 @@ class PiecewiseBlock : public Block {
   double lo_, hi_;
 
  private:
-  int mode_for(double u, int m) const;
-  bool agrees(int m, double u) const;
-
-  bool watch_lo_, watch_hi_;
-  Ties ties_;
+  switching::Points points_;  // of every element
   double initial_mode_;
   int per_;  // zero crossings per element: hi first, then lo
 };
