@@ -11,6 +11,7 @@
 #include "blocksim/blocks/gain.hpp"
 #include "blocksim/blocks/hit_crossing.hpp"
 #include "blocksim/blocks/integrator.hpp"
+#include "blocksim/blocks/logical_operator.hpp"
 #include "blocksim/blocks/mux.hpp"
 #include "blocksim/blocks/output_predictor.hpp"
 #include "blocksim/blocks/pid.hpp"
@@ -20,6 +21,8 @@
 #include "blocksim/blocks/quadratic_map.hpp"
 #include "blocksim/blocks/ramp.hpp"
 #include "blocksim/blocks/recorder.hpp"
+#include "blocksim/blocks/relational_operator.hpp"
+#include "blocksim/blocks/relay.hpp"
 #include "blocksim/blocks/saturation.hpp"
 #include "blocksim/blocks/sign.hpp"
 #include "blocksim/blocks/sine.hpp"
@@ -28,6 +31,7 @@
 #include "blocksim/blocks/step.hpp"
 #include "blocksim/blocks/step_info.hpp"
 #include "blocksim/blocks/sum.hpp"
+#include "blocksim/blocks/switch.hpp"
 #include "blocksim/blocks/time_table.hpp"
 #include "blocksim/blocks/transfer_function.hpp"
 #include "blocksim/blocks/transport_delay.hpp"
@@ -72,6 +76,10 @@ void register_builtin_blocks(Registry& r) {
   r.add<SlidingModeController>();
   r.add<DelayRobustSMC>();
   r.add<StepInfo>();
+  r.add<Switch>();
+  r.add<Relay>();
+  r.add<RelationalOperator>();
+  r.add<LogicalOperator>();
 }
 
 Registry& default_registry() {

@@ -128,6 +128,36 @@ TEST(Partials, SaturationDeadZoneAbsSignInsideAndOutside) {
   check_partials(loop_through("Sign", {}, 2.0, 0.3), {0.5, 1.5}, "sign");
 }
 
+namespace {
+
+// x' = sin t - b(control; x, -2 x) for a switch b with data ports `first`, `second` and its
+// control on port `control` fed by sin t + bias.
+Diagram switching_loop(const std::string& type, const std::string& first,
+                       const std::string& control, const std::string& second, double bias) {
+  Diagram d;
+  d.add("Sine", "src");
+  d.add("Sine", "c", {{"bias", bias}});
+  d.add("Integrator", "x", {{"x0", {1.0}}});
+  d.add("Gain", "g2", {{"k", -2.0}});
+  d.add(type, "b");
+  d.add("Sum", "s", {{"signs", "+-"}});
+  d.connect("c.y", "b." + control);
+  d.connect("x.y", "b." + first);
+  d.connect("x.y", "g2.u");
+  d.connect("g2.y", "b." + second);
+  d.connect("src.y", "s.u1");
+  d.connect("b.y", "s.u2");
+  d.connect("s.y", "x.u");
+  return d;
+}
+
+}  // namespace
+
+TEST(Partials, SwitchesTakeTheBranchOfTheirMode) {
+  // Switch: y = x while sin t >= 0 (t = 0.5), -2 x after pi (t = 4).
+  check_partials(switching_loop("Switch", "u1", "u2", "u3", 0.0), {0.5, 4.0}, "switch");
+}
+
 TEST(Partials, TransferFunctionsAndMimoStateSpace) {
   Diagram d;
   d.add("Sine", "src", {{"frequency", 2.0}});
@@ -420,6 +450,7 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"QuadraticMap", {{"lower", 0.0}}},
       {"SlidingModeController", {{"w_n", 1.0}, {"zeta", 1.0}, {"lambda", 1.0}, {"boundary", 0.0}}},
       {"BallScrewActuator", {{"v_max", 10.0}}},
+      {"Switch", {{"width", 3}}},
   };
   const Registry& r = default_registry();
   std::vector<std::pair<std::string, Json>> cases;

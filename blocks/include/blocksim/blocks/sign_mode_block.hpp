@@ -1,0 +1,47 @@
+// SignModeBlock: the base of the blocks whose mode per element is the sign of a difference
+//
+//   d = u_a - u_b   (or d = u_a - offset, without a second port),   mode = -1, 0 or +1,
+//
+// (Switch: d = u2 - threshold; RelationalOperator: d = u1 - u2). d = 0 is a mode of its own
+// (switching::Ties::Middle), so an input sitting exactly on the switching point gets its own
+// branch and leaving it either way fires a crossing. Two zero crossings per element, g = d:
+// `up` (watched while the mode is <= 0; "<up> (rising)": d went above 0) and `down` (watched
+// while the mode is >= 0). The mode is set from d in initialize(), at each crossing, and by a
+// mode refresh (a time event at that instant) when d jumps at another block's event; see
+// blocksim/blocks/switching.hpp. A derived block adds its ports and its branch formulas.
+#pragma once
+
+#include "blocksim/block.hpp"
+#include "blocksim/blocks/switching.hpp"
+
+namespace blocksim {
+
+class SignModeBlock : public Block {
+ public:
+  void calc_zero_crossings(const Context& ctx, double* g) const final;
+  void on_zero_crossing(int index, bool rising, EventContext& ctx) const final;
+  void initialize(EventContext& ctx) const final;
+  double next_time_event(const Context& ctx) const final;
+  void on_time_event(EventContext& ctx) const final;
+
+ protected:
+  struct Difference {
+    int plus_port;   // u_a
+    int minus_port;  // u_b; -1: none, d = u_a - offset
+    double offset;
+  };
+  // Checks width (>= 1), adds one mode per element and the zero crossings; the derived block
+  // adds the ports.
+  SignModeBlock(int width, const Difference& d, const char* up, const char* down);
+
+  int width_;
+
+ private:
+  double difference(const Context& ctx, int k) const;
+  void set_modes(EventContext& ctx) const;
+
+  Difference d_;
+  switching::Points points_;  // lo = hi = 0, Ties::Middle
+};
+
+}  // namespace blocksim
