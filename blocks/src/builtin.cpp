@@ -3,6 +3,7 @@
 #include "blocksim/blocks/abs.hpp"
 #include "blocksim/blocks/ball_screw_actuator.hpp"
 #include "blocksim/blocks/constant.hpp"
+#include "blocksim/blocks/coulomb_viscous_friction.hpp"
 #include "blocksim/blocks/dead_zone.hpp"
 #include "blocksim/blocks/delay_robust_smc.hpp"
 #include "blocksim/blocks/demux.hpp"
@@ -12,6 +13,8 @@
 #include "blocksim/blocks/hit_crossing.hpp"
 #include "blocksim/blocks/integrator.hpp"
 #include "blocksim/blocks/logical_operator.hpp"
+#include "blocksim/blocks/min_max.hpp"
+#include "blocksim/blocks/multiport_switch.hpp"
 #include "blocksim/blocks/mux.hpp"
 #include "blocksim/blocks/output_predictor.hpp"
 #include "blocksim/blocks/pid.hpp"
@@ -19,6 +22,7 @@
 #include "blocksim/blocks/product.hpp"
 #include "blocksim/blocks/pulse.hpp"
 #include "blocksim/blocks/quadratic_map.hpp"
+#include "blocksim/blocks/quantizer.hpp"
 #include "blocksim/blocks/ramp.hpp"
 #include "blocksim/blocks/recorder.hpp"
 #include "blocksim/blocks/relational_operator.hpp"
@@ -80,6 +84,10 @@ void register_builtin_blocks(Registry& r) {
   r.add<Relay>();
   r.add<RelationalOperator>();
   r.add<LogicalOperator>();
+  r.add<MinMax>();
+  r.add<CoulombViscousFriction>();
+  r.add<Quantizer>();
+  r.add<MultiportSwitch>();
 }
 
 Registry& default_registry() {

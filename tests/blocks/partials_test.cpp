@@ -126,6 +126,8 @@ TEST(Partials, SaturationDeadZoneAbsSignInsideAndOutside) {
   check_partials(loop_through("Abs", {}, 1.0), {0.5, 2.0}, "abs");
   check_partials(loop_through("Abs", {}, -1.0, -0.5), {0.3}, "abs below 0");
   check_partials(loop_through("Sign", {}, 2.0, 0.3), {0.5, 1.5}, "sign");
+  check_partials(loop_through("CoulombViscousFriction", {{"coulomb", 0.2}, {"viscous", 0.7}}, 2.0),
+                 {0.5, 1.5}, "coulomb and viscous friction");
 }
 
 namespace {
@@ -156,6 +158,27 @@ Diagram switching_loop(const std::string& type, const std::string& first,
 TEST(Partials, SwitchesTakeTheBranchOfTheirMode) {
   // Switch: y = x while sin t >= 0 (t = 0.5), -2 x after pi (t = 4).
   check_partials(switching_loop("Switch", "u1", "u2", "u3", 0.0), {0.5, 4.0}, "switch");
+  // MultiportSwitch on 1.5 + sin t: port 2 (-2 x) at t = 0.5, port 1 (x) at t = 4.
+  check_partials(switching_loop("MultiportSwitch", "u1", "control", "u2", 1.5), {0.5, 4.0},
+                 "multiport switch");
+}
+
+TEST(Partials, MinMaxTakesTheSelectedInput) {
+  // x' = sin(1.3 t) / 2 - min(x, 2) from x = 3: the constant selected at t = 0.3, x at t = 3.
+  Diagram d;
+  d.add("Sine", "src", {{"amplitude", 0.5}, {"frequency", 1.3}});
+  d.add("Integrator", "x", {{"x0", {3.0}}});
+  d.add("Constant", "two", {{"value", {2.0}}});
+  d.add("Mux", "mx", {{"widths", {1.0, 1.0}}});
+  d.add("MinMax", "mm", {{"width", 2}});
+  d.add("Sum", "s", {{"signs", "+-"}});
+  d.connect("x.y", "mx.u1");
+  d.connect("two.y", "mx.u2");
+  d.connect("mx.y", "mm.u");
+  d.connect("src.y", "s.u1");
+  d.connect("mm.y", "s.u2");
+  d.connect("s.y", "x.u");
+  check_partials(d, {0.3, 3.0}, "min over elements");
 }
 
 TEST(Partials, TransferFunctionsAndMimoStateSpace) {
@@ -450,7 +473,9 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"QuadraticMap", {{"lower", 0.0}}},
       {"SlidingModeController", {{"w_n", 1.0}, {"zeta", 1.0}, {"lambda", 1.0}, {"boundary", 0.0}}},
       {"BallScrewActuator", {{"v_max", 10.0}}},
+      {"MinMax", {{"inputs", 3}, {"width", 2}}},
       {"Switch", {{"width", 3}}},
+      {"MultiportSwitch", {{"inputs", 3}, {"width", 2}}},
   };
   const Registry& r = default_registry();
   std::vector<std::pair<std::string, Json>> cases;
