@@ -2,6 +2,7 @@
 
 #include "blocksim/blocks/abs.hpp"
 #include "blocksim/blocks/ball_screw_actuator.hpp"
+#include "blocksim/blocks/clock.hpp"
 #include "blocksim/blocks/constant.hpp"
 #include "blocksim/blocks/coulomb_viscous_friction.hpp"
 #include "blocksim/blocks/dead_zone.hpp"
@@ -24,6 +25,7 @@
 #include "blocksim/blocks/quadratic_map.hpp"
 #include "blocksim/blocks/quantizer.hpp"
 #include "blocksim/blocks/ramp.hpp"
+#include "blocksim/blocks/rate_limiter.hpp"
 #include "blocksim/blocks/recorder.hpp"
 #include "blocksim/blocks/relational_operator.hpp"
 #include "blocksim/blocks/relay.hpp"
@@ -82,9 +84,11 @@ void register_builtin_blocks(Registry& r) {
   r.add<StepInfo>();
   r.add<Switch>();
   r.add<Relay>();
+  r.add<RateLimiter>();
   r.add<RelationalOperator>();
   r.add<LogicalOperator>();
   r.add<MinMax>();
+  r.add<Clock>();
   r.add<CoulombViscousFriction>();
   r.add<Quantizer>();
   r.add<MultiportSwitch>();

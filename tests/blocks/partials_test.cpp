@@ -458,6 +458,7 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"TimeTable", {{"time", {0.0, 1.0}}, {"values", {0.0, 1.0}}}},
       {"UnitDelay", {{"sample_time", 0.1}}},
       {"ZeroOrderHold", {{"sample_time", 0.1}}},
+      {"RateLimiter", {{"sample_time", 0.1}}},
   };
   const std::vector<std::pair<std::string, Json>> variants = {
       {"Gain", {{"k", {{1.0, 0.0}, {0.0, 2.0}}}}},

@@ -30,8 +30,8 @@ class ZeroOrderHold : public Block {
   void calc_output(const Context& ctx, int port, double* y) const override;
   void on_sample_hit(int sample, EventContext& ctx) const override;
 
- private:
-  int width_;
+ protected:
+  int width_;  // RateLimiter, a hold with another update at the hits, derives from this block
 };
 
 }  // namespace blocksim
