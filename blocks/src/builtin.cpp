@@ -1,6 +1,7 @@
 #include "blocksim/blocks/builtin.hpp"
 
 #include "blocksim/blocks/abs.hpp"
+#include "blocksim/blocks/backlash.hpp"
 #include "blocksim/blocks/ball_screw_actuator.hpp"
 #include "blocksim/blocks/clock.hpp"
 #include "blocksim/blocks/constant.hpp"
@@ -92,6 +93,7 @@ void register_builtin_blocks(Registry& r) {
   r.add<CoulombViscousFriction>();
   r.add<Quantizer>();
   r.add<MultiportSwitch>();
+  r.add<Backlash>();
 }
 
 Registry& default_registry() {

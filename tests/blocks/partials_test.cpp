@@ -459,6 +459,7 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
       {"UnitDelay", {{"sample_time", 0.1}}},
       {"ZeroOrderHold", {{"sample_time", 0.1}}},
       {"RateLimiter", {{"sample_time", 0.1}}},
+      {"Backlash", {{"sample_time", 0.1}}},
   };
   const std::vector<std::pair<std::string, Json>> variants = {
       {"Gain", {{"k", {{1.0, 0.0}, {0.0, 2.0}}}}},

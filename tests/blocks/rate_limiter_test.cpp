@@ -21,27 +21,16 @@ Diagram two_steps(const Json& extra = Json::object()) {
   Diagram d;
   d.add("Step", "up", {{"time", 0.25}});
   d.add("Step", "down", {{"time", 0.85}, {"final", -1.5}});
-  d.add("Sum", "u", {{"signs", "++"}});
-  Json p = {{"rising_rate", 2.0}, {"falling_rate", -3.0}, {"sample_time", 0.1}};
-  for (const auto& [k, v] : extra.items()) p[k] = v;
-  d.add("RateLimiter", "rl", p);
-  d.connect("up.y", "u.u1");
-  d.connect("down.y", "u.u2");
-  d.connect("u.y", "rl.u");
+  d.add("RateLimiter", "rl",
+        merged({{"rising_rate", 2.0}, {"falling_rate", -3.0}, {"sample_time", 0.1}}, extra));
+  feed_sum(d, "up", "down", "rl.u");
   return d;
-}
-
-// Output times halfway between the hits: y there is y[k] without an ambiguity at t_k.
-SimOptions midpoints(int n) {
-  SimOptions o = tight(0.1 * n, 0);
-  for (int k = 0; k < n; ++k) o.output_times.push_back(0.05 + 0.1 * k);
-  return o;
 }
 
 }  // namespace
 
 TEST(RateLimiter, HandComputedSequence) {
-  const Result r = simulate(two_steps(), midpoints(15));
+  const Result r = simulate(two_steps(), between_hits(15, 0.1));
   // Steps of at most +0.2 and -0.3 per hit: up from the hit at 0.3, down from 0.9.
   const std::vector<double> expected = {0,   0,   0,   0.2, 0.4,  0.6,  0.8, 1.0,
                                         1.0, 0.7, 0.4, 0.1, -0.2, -0.5, -0.5};
@@ -52,7 +41,7 @@ TEST(RateLimiter, HandComputedSequence) {
 
 TEST(RateLimiter, InitialAndOffset) {
   // initial = 2: y = 2 until the first hit at 0.3, then steps of -0.3 toward u = 0 and 1.
-  const Result r = simulate(two_steps({{"initial", 2.0}, {"offset", 0.3}}), midpoints(8));
+  const Result r = simulate(two_steps({{"initial", 2.0}, {"offset", 0.3}}), between_hits(8, 0.1));
   const std::vector<double> expected = {2, 2, 2, 1.7, 1.4, 1.1, 1.0, 1.0};
   const auto y = r.column("rl.y");
   ASSERT_EQ(y.size(), expected.size());
@@ -65,9 +54,7 @@ TEST(RateLimiter, SlowInputIsTrackedAtTheHits) {
   d.add("Sine", "s", {{"amplitude", 0.5}});
   d.add("RateLimiter", "rl", {{"sample_time", 0.25}, {"width", 1}});
   d.connect("s.y", "rl.u");
-  SimOptions o = tight(3.0, 0);
-  for (int k = 0; k < 12; ++k) o.output_times.push_back(0.125 + 0.25 * k);
-  const auto y = simulate(d, o).column("rl.y");
+  const auto y = simulate(d, between_hits(12, 0.25)).column("rl.y");
   ASSERT_EQ(y.size(), 12u);
   for (int k = 0; k < 12; ++k) EXPECT_NEAR(y[k], 0.5 * std::sin(0.25 * k), 1e-12) << k;
 }

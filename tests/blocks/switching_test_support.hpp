@@ -26,6 +26,29 @@ inline blocksim::SimOptions tight(double t_end, double output_step) {
   return o;
 }
 
+// `params` with the entries of `extra` set over them.
+inline blocksim::Json merged(blocksim::Json params, const blocksim::Json& extra) {
+  for (const auto& [k, v] : extra.items()) params[k] = v;
+  return params;
+}
+
+// Feeds a.y + b.y (a Sum named "u") into input `to` ("block.port").
+inline void feed_sum(blocksim::Diagram& d, const std::string& a, const std::string& b,
+                     const std::string& to) {
+  d.add("Sum", "u", {{"signs", "++"}});
+  d.connect(a + ".y", "u.u1");
+  d.connect(b + ".y", "u.u2");
+  d.connect("u.y", to);
+}
+
+// For sampled blocks (hits every ts from 0): output at the n times halfway between the hits,
+// where y is y[k] without an ambiguity at t_k, over [0, n ts].
+inline blocksim::SimOptions between_hits(int n, double ts) {
+  blocksim::SimOptions o = tight(ts * n, 0);
+  for (int k = 0; k < n; ++k) o.output_times.push_back(ts * (k + 0.5));
+  return o;
+}
+
 inline std::vector<blocksim::EventRecord> events_of(const blocksim::Result& r,
                                                     const std::string& block) {
   std::vector<blocksim::EventRecord> out;
