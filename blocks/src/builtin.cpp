@@ -1,8 +1,11 @@
 #include "blocksim/blocks/builtin.hpp"
 
 #include "blocksim/blocks/abs.hpp"
+#include "blocksim/blocks/backlash.hpp"
 #include "blocksim/blocks/ball_screw_actuator.hpp"
+#include "blocksim/blocks/clock.hpp"
 #include "blocksim/blocks/constant.hpp"
+#include "blocksim/blocks/coulomb_viscous_friction.hpp"
 #include "blocksim/blocks/dead_zone.hpp"
 #include "blocksim/blocks/delay_robust_smc.hpp"
 #include "blocksim/blocks/demux.hpp"
@@ -16,8 +19,11 @@
 #include "blocksim/blocks/gain.hpp"
 #include "blocksim/blocks/hit_crossing.hpp"
 #include "blocksim/blocks/integrator.hpp"
+#include "blocksim/blocks/logical_operator.hpp"
 #include "blocksim/blocks/lookup_1d.hpp"
 #include "blocksim/blocks/lookup_2d.hpp"
+#include "blocksim/blocks/min_max.hpp"
+#include "blocksim/blocks/multiport_switch.hpp"
 #include "blocksim/blocks/mux.hpp"
 #include "blocksim/blocks/output_predictor.hpp"
 #include "blocksim/blocks/pid.hpp"
@@ -25,8 +31,12 @@
 #include "blocksim/blocks/product.hpp"
 #include "blocksim/blocks/pulse.hpp"
 #include "blocksim/blocks/quadratic_map.hpp"
+#include "blocksim/blocks/quantizer.hpp"
 #include "blocksim/blocks/ramp.hpp"
+#include "blocksim/blocks/rate_limiter.hpp"
 #include "blocksim/blocks/recorder.hpp"
+#include "blocksim/blocks/relational_operator.hpp"
+#include "blocksim/blocks/relay.hpp"
 #include "blocksim/blocks/saturation.hpp"
 #include "blocksim/blocks/sign.hpp"
 #include "blocksim/blocks/sine.hpp"
@@ -35,6 +45,7 @@
 #include "blocksim/blocks/step.hpp"
 #include "blocksim/blocks/step_info.hpp"
 #include "blocksim/blocks/sum.hpp"
+#include "blocksim/blocks/switch.hpp"
 #include "blocksim/blocks/time_table.hpp"
 #include "blocksim/blocks/to_file.hpp"
 #include "blocksim/blocks/transfer_function.hpp"
@@ -90,6 +101,17 @@ void register_builtin_blocks(Registry& r) {
   r.add<VariableTransportDelay>();
   r.add<FromTable>();
   r.add<ToFile>();
+  r.add<Switch>();
+  r.add<Relay>();
+  r.add<RateLimiter>();
+  r.add<RelationalOperator>();
+  r.add<LogicalOperator>();
+  r.add<MinMax>();
+  r.add<Clock>();
+  r.add<CoulombViscousFriction>();
+  r.add<Quantizer>();
+  r.add<MultiportSwitch>();
+  r.add<Backlash>();
   register_simulink_aliases(r);  // after every type: an alias needs its type
 }
 

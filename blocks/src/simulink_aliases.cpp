@@ -28,7 +28,12 @@ void register_simulink_aliases(Registry& r) {
       {"Lookup", "Lookup1D"},               // the older "Lookup Table"
       {"Lookup2", "Lookup2D"},              // the older "Lookup Table (2-D)"
       {"DiscreteTransferFcn", "DiscreteTransferFunction"},
-      {"MATLABFcn", "Fcn"},  // "Interpreted MATLAB Function": an expression
+      {"MATLABFcn", "Fcn"},
+      {"Logic", "LogicalOperator"},  // BlockType of "Logical Operator"
+      {"MultiPortSwitch", "MultiportSwitch"},
+      {"CoulombicFriction", "CoulombViscousFriction"},  // "Coulomb & Viscous Friction"
+      {"CoulombAndViscousFriction",
+       "CoulombViscousFriction"},  // "Interpreted MATLAB Function": an expression
   };
   for (const auto& a : kAliases) r.alias(a.simulink, a.type);
 }
