@@ -74,11 +74,13 @@ void DelayLine::value(double tq, bool cubic, double* out, double* slope) const {
   const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
                h11 = s3 - s2;
   for (int k = 0; k < width_; ++k) {
-    const double m0 = h * slope_at(i, k), m1 = h * slope_at(i + 1, k);
-    out[k] = h00 * u(i, k) + h10 * m0 + h01 * u(i + 1, k) + h11 * m1;
-    if (slope)  // d/dtq of the Hermite basis, over h
-      slope[k] = ((6 * s2 - 6 * s) * (u(i, k) - u(i + 1, k)) + (3 * s2 - 4 * s + 1) * m0 +
-                  (3 * s2 - 2 * s) * m1) /
+    const double d0 = slope_at(i, k), d1 = slope_at(i + 1, k);
+    // (h10 h) d0, not h10 (h d0): the order the shipped diagrams' bit-exact results depend on
+    const double value = h00 * u(i, k) + h10 * h * d0 + h01 * u(i + 1, k) + h11 * h * d1;
+    out[k] = value;
+    if (slope)  // d/dtq of the Hermite basis, over h (after out: slope may be out)
+      slope[k] = ((6 * s2 - 6 * s) * (u(i, k) - u(i + 1, k)) + (3 * s2 - 4 * s + 1) * h * d0 +
+                  (3 * s2 - 2 * s) * h * d1) /
                  h;
   }
 }

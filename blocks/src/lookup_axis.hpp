@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "blocksim/blocks/switching.hpp"
 #include "blocksim/errors.hpp"
 #include "support.hpp"
 
@@ -84,8 +85,8 @@ class LookupAxis {
   // g[0] = u - s[m] (lower), g[1] = u - s[m+1] (upper); constants past the end switching points.
   void crossings(double u, int m, double* g) const {
     const int k = static_cast<int>(s_.size());
-    g[0] = m >= 0 ? tie(u - s_[m], 1.0) : 1.0;
-    g[1] = m + 1 < k ? tie(u - s_[m + 1], -1.0) : -1.0;
+    g[0] = m >= 0 ? switching::tie(u - s_[m], 1.0) : 1.0;
+    g[1] = m + 1 < k ? switching::tie(u - s_[m + 1], -1.0) : -1.0;
   }
   // The segment and weight of u in mode m (see the header comment).
   Weight weight(double u, int m) const {

@@ -40,7 +40,7 @@ double LookupModes::next_time_event(const Context& ctx) const {
   for (std::size_t k = 0; k < watches_.size(); ++k) {
     const Watch& w = watches_[k];
     if (!axes_[w.axis]->agrees(static_cast<int>(m[k]), input_of(ctx, w)))
-      return support::refresh_time(ctx.time());
+      return switching::refresh_time(ctx.time());
   }
   return kInfinity;
 }

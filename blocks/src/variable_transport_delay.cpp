@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "blocksim/blocks/switching.hpp"
 #include "delay_work.hpp"
 #include "support.hpp"
 
@@ -67,8 +68,8 @@ void VariableTransportDelay::calc_partials(const Context& ctx, double* values) c
 void VariableTransportDelay::calc_zero_crossings(const Context& ctx, double* g) const {
   const auto& w = ctx.work<DelayWork>();
   // The held side is negative: an exact zero (d = 0 at the jump itself) is still held.
-  g[0] =
-      w.jumps.empty() ? 1.0 : support::tie(lookup_time(ctx, p_.max_delay) - w.jumps.front(), -1.0);
+  g[0] = w.jumps.empty() ? 1.0
+                         : switching::tie(lookup_time(ctx, p_.max_delay) - w.jumps.front(), -1.0);
 }
 
 void VariableTransportDelay::on_zero_crossing(int, bool, EventContext& ctx) const {

@@ -93,7 +93,7 @@ std::string closest_match(const std::string& name, const std::vector<std::string
 }
 
 std::string suggestion_hint(const std::string& name, const std::vector<std::string>& candidates) {
-  constexpr std::size_t kMaxListed = 60;  // every block type; a hostile file's 10^5 names not
+  constexpr std::size_t kMaxListed = 60;  // a hostile file's 10^5 names are not listed
   const std::vector<std::string> best = closest_matches(name, candidates);
   auto quoted_list = [](const std::vector<std::string>& names, std::size_t shown,
                         const char* last_sep) {
@@ -105,9 +105,13 @@ std::string suggestion_hint(const std::string& name, const std::vector<std::stri
   if (!best.empty())
     return "did you mean " + quoted_list(best, std::min<std::size_t>(best.size(), 8), " or ") + "?";
   if (candidates.empty()) return "";
+  constexpr std::size_t kMaxListChars = 360;  // a message line stays readable
   std::string list;
-  const std::size_t shown = std::min(candidates.size(), kMaxListed);
-  for (std::size_t i = 0; i < shown; ++i) list += (i ? ", " : "") + candidates[i];
+  std::size_t shown = 0;
+  for (; shown < candidates.size() && shown < kMaxListed; ++shown) {
+    if (list.size() + candidates[shown].size() > kMaxListChars) break;
+    list += (shown ? ", " : "") + candidates[shown];
+  }
   if (shown < candidates.size())
     list += ", ... (" + std::to_string(candidates.size() - shown) + " more)";
   return "valid names are " + list;
