@@ -7,8 +7,13 @@ from ._core import Result
 
 
 def _plot(self: Result, signals: Iterable[str] | None = None, ax=None, **kwargs):
-    """Plot signals (default: all logged) against time with matplotlib; returns the axes."""
-    import matplotlib.pyplot as plt
+    """Plot signals (default: all logged) against time with matplotlib; returns the axes. The
+    time label goes on the bottom axes only, when ``ax`` is one of a column of subplots."""
+    try:
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        raise ImportError("Result.plot needs matplotlib: pip install 'blocksim[plot]' "
+                          "(or pip install matplotlib)") from e
 
     if ax is None:
         _, ax = plt.subplots()
@@ -19,7 +24,9 @@ def _plot(self: Result, signals: Iterable[str] | None = None, ax=None, **kwargs)
         else:
             for k in range(y.shape[1]):
                 ax.plot(self.t, y[:, k], label=f"{name}[{k}]", **kwargs)
-    ax.set_xlabel("t [s]")
+    spec = ax.get_subplotspec() if hasattr(ax, "get_subplotspec") else None
+    if spec is None or spec.is_last_row():  # one time label per figure column
+        ax.set_xlabel("t [s]")
     ax.legend()
     ax.grid(True, alpha=0.3)
     return ax

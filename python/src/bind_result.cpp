@@ -2,20 +2,27 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "bindings.hpp"
+#include "blocksim/errors.hpp"
 #include "blocksim/result.hpp"
 #include "blocksim/snapshot.hpp"
 
 namespace blocksim::python {
 namespace {
 
+// A read-only view: writing to it would change the Result (and every other view of it).
 py::array view(const std::vector<double>& data, std::size_t rows, int width, py::handle owner) {
   const auto n = static_cast<py::ssize_t>(rows);
-  if (width == 1) return py::array_t<double>({n}, {sizeof(double)}, data.data(), owner);
-  return py::array_t<double>(
-      {n, static_cast<py::ssize_t>(width)},
-      {static_cast<py::ssize_t>(width * sizeof(double)), static_cast<py::ssize_t>(sizeof(double))},
-      data.data(), owner);
+  py::array a = width == 1 ? py::array_t<double>({n}, {sizeof(double)}, data.data(), owner)
+                           : py::array_t<double>({n, static_cast<py::ssize_t>(width)},
+                                                 {static_cast<py::ssize_t>(width * sizeof(double)),
+                                                  static_cast<py::ssize_t>(sizeof(double))},
+                                                 data.data(), owner);
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
 }
 
 py::dict stats_dict(const SolverStats& s) {
@@ -85,8 +92,35 @@ void bind_result(py::module_& m) {
                     "simulate(..., initial_state=r.final_state)); None when the run failed")
       .def_readonly("ok", &Result::ok, "False when the run failed (the data is partial)")
       .def_readonly("error", &Result::error, "the failure's message when not ok")
-      .def("at", &Result::at, py::arg("name"), py::arg("t"), py::arg("k") = 0,
-           "linear interpolation of element k of a signal at time t")
+      .def(
+          "at",
+          [](const Result& r, const std::string& name, double t, int k) {
+            const double eps = r.t.empty() ? 0.0 : 1e-12 * std::max(1.0, std::fabs(r.t.back()));
+            if (r.t.empty() || !(t >= r.t.front() - eps && t <= r.t.back() + eps))
+              throw py::value_error("t = " + format_number(t, 10) + " is outside the run" +
+                                    (r.t.empty() ? std::string(" (no samples)")
+                                                 : ", [" + format_number(r.t.front(), 10) + ", " +
+                                                       format_number(r.t.back(), 10) + "]"));
+            return r.at(name, t, k);
+          },
+          py::arg("name"), py::arg("t"), py::arg("k") = 0,
+          "linear interpolation of element k of a signal at time t (inside the run)")
+      .def(
+          "__iter__",
+          [](const Result& r) {
+            py::list names;
+            for (const auto& s : r.series) names.append(s.name);
+            return py::iter(names);
+          },
+          "the names of the logged signals, as for a dict")
+      .def_property_readonly(
+          "signals",
+          [](const Result& r) {
+            std::vector<std::string> k;
+            for (const auto& s : r.series) k.push_back(s.name);
+            return k;
+          },
+          "names of the logged signals")
       .def("write_csv", py::overload_cast<const std::string&>(&Result::write_csv, py::const_))
       .def("write", &Result::write, "write .csv or .json by extension")
       .def("__repr__", [](const Result& r) {
