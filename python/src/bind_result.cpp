@@ -41,6 +41,12 @@ py::dict stats_dict(const SolverStats& s) {
   return d;
 }
 
+std::vector<std::string> signal_names(const Result& r) {
+  std::vector<std::string> names;
+  for (const auto& s : r.series) names.push_back(s.name);
+  return names;
+}
+
 }  // namespace
 
 void bind_result(py::module_& m) {
@@ -62,14 +68,7 @@ void bind_result(py::module_& m) {
           py::arg("name"), "signal \"block.port\": shape (n,) or (n, width)")
       .def("__contains__", &Result::has)
       .def("__len__", [](const Result& r) { return r.t.size(); })
-      .def(
-          "keys",
-          [](const Result& r) {
-            std::vector<std::string> k;
-            for (const auto& s : r.series) k.push_back(s.name);
-            return k;
-          },
-          "names of the logged signals")
+      .def("keys", &signal_names, "names of the logged signals")
       .def_property_readonly(
           "stats",
           [](const Result& r) {
@@ -106,21 +105,9 @@ void bind_result(py::module_& m) {
           py::arg("name"), py::arg("t"), py::arg("k") = 0,
           "linear interpolation of element k of a signal at time t (inside the run)")
       .def(
-          "__iter__",
-          [](const Result& r) {
-            py::list names;
-            for (const auto& s : r.series) names.append(s.name);
-            return py::iter(names);
-          },
+          "__iter__", [](const Result& r) { return py::iter(py::cast(signal_names(r))); },
           "the names of the logged signals, as for a dict")
-      .def_property_readonly(
-          "signals",
-          [](const Result& r) {
-            std::vector<std::string> k;
-            for (const auto& s : r.series) k.push_back(s.name);
-            return k;
-          },
-          "names of the logged signals")
+      .def_property_readonly("signals", &signal_names, "names of the logged signals")
       .def("write_csv", py::overload_cast<const std::string&>(&Result::write_csv, py::const_))
       .def("write", &Result::write, "write .csv or .json by extension")
       .def("__repr__", [](const Result& r) {
