@@ -240,9 +240,9 @@ TEST(Snapshot, AnInterruptedRunCanBeContinued) {
   o.output_times = grid(0, 0.3, 0.001);
   const Result whole = simulate(*f.model, o);
   SimOptions stop = o;
-  int polls = 0;
-  stop.interrupt = [&] { return ++polls > 3; };
-  stop.log_steps = true;  // many short solver calls: the interrupt lands mid-run
+  double reached = 0.0;  // by simulated time, not by polls: the same in any build
+  stop.progress = [&](double t) { reached = t; };
+  stop.interrupt = [&] { return reached > 0.1; };
   std::shared_ptr<const Snapshot> state;
   try {
     simulate(*f.model, stop);
@@ -251,7 +251,7 @@ TEST(Snapshot, AnInterruptedRunCanBeContinued) {
     state = e.partial_result()->final_state;
   }
   ASSERT_TRUE(state);
-  ASSERT_GT(state->t, 0.0);
+  ASSERT_GT(state->t, 0.1);
   ASSERT_LT(state->t, 0.3);
   SimOptions rest = o;
   rest.t_start = state->t;
