@@ -298,6 +298,29 @@ std::pair<std::vector<double>, std::vector<double>> pade(double delay, int n) {
   return {num, den};
 }
 
+namespace {
+
+// The linear model is dense (A alone is n^2 doubles): refused beyond kMaxLinearEntries before
+// any work, so that a diagram of 10^5 states cannot ask for 80 GB.
+void check_dense_size(const Model& m, const std::vector<std::string>& inputs,
+                      const std::vector<std::string>& outputs, const LinearizeOptions& how) {
+  const std::size_t delays = sim::find_delays(m, how.pade_order).size();
+  const std::size_t n = static_cast<std::size_t>(m.num_states()) +
+                        delays * static_cast<std::size_t>(how.pade_order),
+                    ni = sim::analysis_points(m, inputs, "linearize: input").size() + delays,
+                    no = sim::analysis_points(m, outputs, "linearize: output").size() + delays;
+  if ((n + no) * (n + ni) <= kMaxLinearEntries) return;
+  throw DiagramError(
+      "linearize: the linear model would have " + std::to_string(n) + " states, " +
+          std::to_string(ni) + " inputs and " + std::to_string(no) + " outputs, " +
+          std::to_string((n + no) * (n + ni)) + " dense matrix entries, beyond the limit of " +
+          std::to_string(kMaxLinearEntries) + " (" +
+          std::to_string(kMaxLinearEntries * sizeof(double) >> 20) + " MB)",
+      "linearize a smaller part of the diagram (a subsystem on its own) or fewer signals");
+}
+
+}  // namespace
+
 LinearModel linearize(const Model& model, const std::vector<std::string>& inputs,
                       const std::vector<std::string>& outputs, const SimOptions& options,
                       const LinearizeOptions& how) {
@@ -305,6 +328,7 @@ LinearModel linearize(const Model& model, const std::vector<std::string>& inputs
   if (how.pade_order < 0 || how.pade_order > 20)
     throw ParamError("pade", "the order must be 0 (delays refused) to 20, got " +
                                  std::to_string(how.pade_order));
+  check_dense_size(model, inputs, outputs, how);
   sim::Run run(model, options);
   if (how.at_start)
     run.start_only();

@@ -43,12 +43,20 @@ class Trimmer {
       }
     }
     free_ = sim::analysis_points(m, t.free, "trim: free signal");
+    const std::size_t n = static_cast<std::size_t>(m.num_states()), equations = n + targets_.size(),
+                      unknowns = n + free_.size();
+    if (equations * unknowns > kMaxTrimEntries)
+      throw DiagramError("trim: " + std::to_string(equations) + " equations in " +
+                             std::to_string(unknowns) + " unknowns, beyond the dense limit of " +
+                             std::to_string(kMaxTrimEntries) + " Jacobian entries",
+                         "trim a smaller part of the diagram (a subsystem on its own)");
   }
 
   TrimResult solve();
 
  private:
   // A fresh run standing at the start instant with states x and the free signals held at u.
+  // Polls Ctrl-C and the timeout first: a trim makes no solver calls that would.
   Evaluation evaluate(const Vector& z);
   void name_equations(TrimResult& out) const;
 
@@ -59,11 +67,19 @@ class Trimmer {
   std::vector<sim::AnalysisPoint> targets_, free_;
   std::vector<double> target_values_;
   std::unique_ptr<sim::Run> run_;
+  sim::StopPoll stop_{options_};
+  int iterations_ = 0;
   std::vector<std::string> state_names_;
   Vector z0_;
 };
 
 Evaluation Trimmer::evaluate(const Vector& z) {
+  try {
+    stop_.check(options_.t_start);
+  } catch (const Interrupted&) {
+    throw Interrupted("trim interrupted after " + std::to_string(iterations_) + " iterations",
+                      options_.t_start);
+  }
   const Model& m = model_;
   const int n = m.num_states();
   SimOptions o = options_;
@@ -138,7 +154,7 @@ TrimResult Trimmer::solve() {
       out.message = "no convergence in " + std::to_string(trim_.max_iterations) + " iterations";
       break;
     }
-    ++out.iterations;
+    iterations_ = ++out.iterations;
     // Minimum-norm least-squares step on the scaled equations.
     const Matrix Js = e.scale.cwiseInverse().asDiagonal() * e.J;
     const Vector step = Js.completeOrthogonalDecomposition().solve(-e.r.cwiseQuotient(e.scale));

@@ -225,3 +225,19 @@ TEST(Linearize, BlocksWithoutPartialsByCentralDifferences) {
     EXPECT_NEAR(lm.D[0], 3 * c * c, 1e-9 * 3 * c * c) << "u = " << c;  // forward: ~1e-8
   }
 }
+
+TEST(Linearize, ModelsBeyondTheDenseLimitAreRefusedBeforeAnyWork) {
+  // 4001 integrators, one input and one output: 4002 x 4002 > kMaxLinearEntries (16e6).
+  Diagram d;
+  d.add("Constant", "u", {{"value", 1.0}});
+  std::string prev = "u.y";
+  for (int i = 0; i < 4001; ++i) {
+    const std::string name = "int" + std::to_string(i);
+    d.add("Integrator", name);
+    d.connect(prev, name + ".u");
+    prev = name + ".y";
+  }
+  const Model m(d);
+  EXPECT_THROW_MSG(linearize(m, {"u.y"}, {prev}, SimOptions{}, LinearizeOptions{}), DiagramError,
+                   "4001 states, 1 inputs and 1 outputs", "smaller part");
+}

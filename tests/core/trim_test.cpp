@@ -114,3 +114,49 @@ TEST(Trim, BadRequestsAreRefusedClearly) {
   t.tolerance = 0;
   EXPECT_THROW_MSG(trim(*e2.model, t, e2.options), ParamError, "tolerance");
 }
+
+namespace {
+
+// A chain of n first-order lags from a constant: n states.
+Diagram lag_chain(int n) {
+  Diagram d;
+  d.add("Constant", "u", {{"value", 1.0}});
+  std::string prev = "u.y";
+  for (int i = 0; i < n; ++i) {
+    const std::string name = "lag" + std::to_string(i);
+    d.add("TransferFunction", name,
+          {{"num", std::vector<double>{1.0}}, {"den", std::vector<double>{1.0, 1.0}}});
+    d.connect(prev, name + ".u");
+    prev = name + ".y";
+  }
+  return d;
+}
+
+}  // namespace
+
+TEST(Trim, ModelsBeyondTheDenseLimitAreRefusedBeforeAnyWork) {
+  // 2001 states and one target: 2002 x 2001 Jacobian entries > kMaxTrimEntries (4e6).
+  const Model m(lag_chain(2001));
+  TrimOptions t;
+  t.targets = {{"lag0.y", 1.0}};
+  EXPECT_THROW_MSG(trim(m, t, SimOptions{}), DiagramError, "2002 equations in 2001 unknowns",
+                   "smaller part");
+  const Model fits(lag_chain(1000));  // and below it, the chain trims (every lag at 1)
+  const TrimResult r = trim(fits, t, SimOptions{});
+  ASSERT_TRUE(r.ok) << r.message;
+  EXPECT_NEAR(r.x.back(), 1.0, 1e-12);
+}
+
+TEST(Trim, CtrlCStopsTheIterations) {
+  // A trim makes no solver calls: the interrupt is polled at every trial point.
+  const DiagramFile f = paper("e2_pid.json");
+  SimOptions o = f.options;
+  int polls = 0;
+  o.interrupt = [&polls] { return ++polls > 3; };
+  TrimOptions t;
+  t.targets = {{"pressure.y", 4.0}};
+  t.free = {"pid.u"};
+  EXPECT_THROW_MSG(trim(*f.model, t, o), Interrupted, "trim interrupted after");
+  o.interrupt = [] { return true; };
+  EXPECT_THROW_MSG(trim(*f.model, t, o), Interrupted, "trim interrupted after 0 iterations");
+}

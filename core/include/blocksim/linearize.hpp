@@ -12,6 +12,7 @@
 // order pade_order (its states are named "delay.pade[i]").
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,6 +21,10 @@
 #include "blocksim/sim_options.hpp"
 
 namespace blocksim {
+
+// The linear model is dense: (states + outputs) x (states + inputs) entries at most, i.e.
+// about 4000 states (128 MB). Larger requests are refused before any work.
+inline constexpr std::size_t kMaxLinearEntries = 16'000'000;
 
 struct LinearModel {
   std::vector<std::string> states;   // "block" or "block[i]" (path inside subsystems)

@@ -9,9 +9,13 @@
 // options.x0, or options.initial_state) and the free signals' values there; the step is the
 // minimum-norm least-squares one, so unknowns that no equation determines keep their starting
 // values and redundant equations are fine. The Jacobian is the linearisation's [A B; C D],
-// exact for blocks with partials. Dense: for models up to a few thousand states.
+// exact for blocks with partials. Dense, O(n^3) per iteration: (equations x unknowns) up to
+// kMaxTrimEntries (about 2000 states, a few seconds per iteration); larger models are refused
+// before any work. Ctrl-C (SimOptions::interrupt) and SimOptions::timeout are polled at every
+// trial point.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <utility>
@@ -22,6 +26,8 @@
 #include "blocksim/snapshot.hpp"
 
 namespace blocksim {
+
+inline constexpr std::size_t kMaxTrimEntries = 4'000'000;
 
 struct TrimOptions {
   std::vector<std::pair<std::string, double>> targets;  // signal "block.port" -> value
