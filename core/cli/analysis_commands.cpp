@@ -38,16 +38,7 @@ void add_common(CLI::App* cmd, Common& c) {
 DiagramFile load(const Common& c) {
   LoadOptions load;
   for (const auto& s : c.sets) load.overrides.push_back(parse_override(s));
-  const Json settings = parse_settings(c.sims);
-  settings_for_compiling(settings, load);
-  DiagramFile df = load_diagram_file(c.file, load);
-  df.options = sim_options_from_json(settings, df.options);
-  if (!c.initial_state.empty()) {
-    auto snap = std::make_shared<const Snapshot>(load_snapshot(c.initial_state));
-    if (df.model) check_snapshot_fits(*snap, *df.model);  // before the times it implies
-    df.options.t_start = snap->t;
-    df.options.initial_state = std::move(snap);
-  }
+  DiagramFile df = load_for_run(c.file, load, parse_settings(c.sims), c.initial_state);
   df.options.interrupt = [] { return g_interrupted != 0; };
   catch_sigint();
   return df;

@@ -3,11 +3,13 @@
 #pragma once
 
 #include <csignal>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/snapshot.hpp"
 
 namespace blocksim::cli {
 
@@ -53,6 +55,23 @@ inline void settings_for_compiling(const Json& settings, LoadOptions& load) {
   if (settings.contains("algebraic_loops"))
     load.algebraic_loops =
         sim_options_from_json({{"algebraic_loops", settings["algebraic_loops"]}}).algebraic_loops;
+}
+
+// A diagram file with the command line's settings over the file's, started from the snapshot
+// --initial-state (when given) at its time: the snapshot is checked against the model before the
+// times it implies are (check_sim_options, by the caller, after its own changes).
+inline DiagramFile load_for_run(const std::string& file, LoadOptions load, const Json& settings,
+                                const std::string& initial_state) {
+  settings_for_compiling(settings, load);
+  DiagramFile df = load_diagram_file(file, load);
+  df.options = sim_options_from_json(settings, df.options);
+  if (!initial_state.empty()) {
+    auto snap = std::make_shared<const Snapshot>(load_snapshot(initial_state));
+    if (df.model) check_snapshot_fits(*snap, *df.model);
+    df.options.t_start = snap->t;
+    df.options.initial_state = std::move(snap);
+  }
+  return df;
 }
 
 }  // namespace blocksim::cli

@@ -108,17 +108,9 @@ int run(const RunArgs& a) {
   LoadOptions load;
   load.overrides = parse_overrides(a.sets);
   if (a.allow_plugins) load.plugins = PluginPolicy::Allow;
-  settings_for_compiling(a.settings, load);
-  DiagramFile df = load_diagram_file(file, load);
+  DiagramFile df = load_for_run(file, load, a.settings, a.initial_state);
   if (!a.quiet)
     for (const auto& n : df.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
-  df.options = sim_options_from_json(a.settings, df.options);
-  if (!a.initial_state.empty()) {
-    auto snap = std::make_shared<const Snapshot>(load_snapshot(a.initial_state));
-    if (df.model) check_snapshot_fits(*snap, *df.model);  // before the times it implies
-    df.options.t_start = snap->t;
-    df.options.initial_state = std::move(snap);
-  }
   df.options.x0 = parse_x0(a.x0);
   check_sim_options(df.options);
   if (!a.quiet) df.options.progress = progress_bar(df.options.t_start, df.options.t_end);

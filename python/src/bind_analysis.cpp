@@ -61,15 +61,14 @@ void bind_analysis(py::module_& m) {
       [](const Diagram& d, const std::vector<std::string>& inputs,
          const std::vector<std::string>& outputs, py::dict options, bool at_start,
          const std::vector<std::string>& open, int pade) {
-        const SimOptions opt = sim_options_from(options);
-        const Model model(d, model_options(opt));
+        const CompiledRun c(d, options);
         LinearizeOptions how;
         how.open = open;
         how.pade_order = pade;
         how.at_start = at_start;
         LinearModel lm;
-        run_watched(opt,
-                    [&](const SimOptions& o) { lm = linearize(model, inputs, outputs, o, how); });
+        run_watched(c.options,
+                    [&](const SimOptions& o) { lm = linearize(c.model, inputs, outputs, o, how); });
         return linear_model_dict(lm);
       },
       py::arg("diagram"), py::arg("inputs"), py::arg("outputs"), py::arg("options"),
@@ -80,15 +79,14 @@ void bind_analysis(py::module_& m) {
       [](const Diagram& d, const std::vector<std::pair<std::string, double>>& targets,
          const std::vector<std::string>& free, py::dict options, double tolerance,
          int max_iterations) {
-        const SimOptions opt = sim_options_from(options);
-        const Model model(d, model_options(opt));
+        const CompiledRun c(d, options);
         TrimOptions t;
         t.targets = targets;
         t.free = free;
         t.tolerance = tolerance;
         t.max_iterations = max_iterations;
         TrimResult r;
-        run_watched(opt, [&](const SimOptions& o) { r = trim(model, t, o); });
+        run_watched(c.options, [&](const SimOptions& o) { r = trim(c.model, t, o); });
         return trim_dict(r);
       },
       py::arg("diagram"), py::arg("targets"), py::arg("free"), py::arg("options"),

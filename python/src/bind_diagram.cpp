@@ -87,7 +87,9 @@ std::vector<std::pair<std::string, std::vector<double>>> x0_from(py::handle valu
   return out;
 }
 
-SimOptions sim_options_from(const py::dict& options) {
+namespace {
+
+SimOptions unchecked_sim_options(const py::dict& options) {
   Json j = Json::object();
   std::shared_ptr<const Snapshot> initial_state;
   std::vector<std::pair<std::string, std::vector<double>>> x0;
@@ -122,8 +124,25 @@ SimOptions sim_options_from(const py::dict& options) {
   SimOptions o = sim_options_from_json(j);
   o.initial_state = std::move(initial_state);
   o.x0 = std::move(x0);
-  check_sim_options(o);
   return o;
+}
+
+void check_for(const Model* model, const SimOptions& o) {
+  if (model && o.initial_state) check_snapshot_fits(*o.initial_state, *model);
+  check_sim_options(o);
+}
+
+}  // namespace
+
+SimOptions sim_options_from(const py::dict& options, const Model* model) {
+  SimOptions o = unchecked_sim_options(options);
+  check_for(model, o);
+  return o;
+}
+
+CompiledRun::CompiledRun(const Diagram& diagram, const py::dict& settings)
+    : options(unchecked_sim_options(settings)), model(diagram, model_options(options)) {
+  check_for(&model, options);
 }
 
 void run_watched(SimOptions opt, const std::function<void(const SimOptions&)>& body) {
@@ -244,15 +263,16 @@ void bind_diagram(py::module_& m) {
   m.def(
       "simulate",
       [](const Diagram& d, py::dict options) {
-        SimOptions opt = sim_options_from(options);
-        const Model model(d, model_options(opt));
-        return run(model, std::move(opt));
+        CompiledRun c(d, options);
+        return run(c.model, std::move(c.options));
       },
       py::arg("diagram"), py::arg("options"),
       "run a diagram; options as in the \"simulation\" JSON");
   m.def(
       "simulate_model",
-      [](const Model& model, py::dict options) { return run(model, sim_options_from(options)); },
+      [](const Model& model, py::dict options) {
+        return run(model, sim_options_from(options, &model));
+      },
       py::arg("model"), py::arg("options"));
   m.def(
       "load_file",

@@ -5,6 +5,8 @@
 
 #include <functional>
 
+#include "blocksim/diagram.hpp"
+#include "blocksim/model.hpp"
 #include "blocksim/params.hpp"
 #include "blocksim/simulator.hpp"
 
@@ -19,7 +21,16 @@ py::object from_json(const Json& value);
 // Simulation settings from keyword arguments, as in the "simulation" JSON: a value that cannot be
 // a setting is a ParamError naming it. Two keys are not settings: "initial_state" (a Snapshot)
 // and "x0" ({block: value or sequence}).
-SimOptions sim_options_from(const py::dict& options);
+// With a model: a snapshot (initial_state) that does not fit it is reported first, before the
+// times the snapshot implies are checked.
+SimOptions sim_options_from(const py::dict& options, const Model* model = nullptr);
+// A diagram compiled for a run's settings (algebraic_loops decides how loops are), the settings
+// then checked against it as above.
+struct CompiledRun {
+  CompiledRun(const Diagram& diagram, const py::dict& settings);
+  SimOptions options;
+  Model model;
+};
 // Calls body(options) with the GIL released; on the main thread Ctrl-C stops the runs it makes
 // (blocksim.Interrupted), as in simulate().
 void run_watched(SimOptions options, const std::function<void(const SimOptions&)>& body);

@@ -57,6 +57,12 @@ def test_a_snapshot_of_another_diagram_is_refused():
     other = blocksim.load(ROOT / "diagrams" / "paper" / "e1_pid.json")
     with pytest.raises(blocksim.DiagramError, match="does not fit this diagram"):
         other.simulate(2.0, initial_state=snap)
+    late = blocksim.load(E3).simulate(3.0).final_state
+    # The misfit is what is wrong, not the end time before the snapshot's (t_end 2 < t 3).
+    for call in (lambda: other.simulate(2.0, initial_state=late),
+                 lambda: blocksim.linearize(other, ["pid.u"], ["motor.y"], at=late, t_end=2.0)):
+        with pytest.raises(blocksim.DiagramError, match="does not fit this diagram"):
+            call()
     with pytest.raises(blocksim.ParamError, match="expected a blocksim.Snapshot"):
         other.simulate(2.0, initial_state=42)
 
