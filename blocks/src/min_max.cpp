@@ -76,9 +76,9 @@ void MinMax::calc_zero_crossings(const Context& ctx, double* g) const {
   }
 }
 
-// keep: the current selection stays on a tie (at a crossing); otherwise (at the start and at a
-// refresh after a jump) the lowest index wins among equal candidates.
-void MinMax::reselect(EventContext& ctx, bool keep) const {
+// keep: the current selection stays on a tie; at the start the lowest index wins among equal
+// candidates.
+void MinMax::update_modes(EventContext& ctx, bool keep) const {
   double* m = ctx.xd_mut();
   for (int k = 0; k < outputs_; ++k) {
     const int current = static_cast<int>(m[k]);
@@ -87,17 +87,13 @@ void MinMax::reselect(EventContext& ctx, bool keep) const {
   }
 }
 
-void MinMax::on_zero_crossing(int, bool, EventContext& ctx) const { reselect(ctx, true); }
-void MinMax::initialize(EventContext& ctx) const { reselect(ctx, false); }
-void MinMax::on_time_event(EventContext& ctx) const { reselect(ctx, true); }
-
 // Stale when some candidate is strictly better than the selected one (a jump carried it past).
-double MinMax::next_time_event(const Context& ctx) const {
+bool MinMax::modes_stale(const Context& ctx) const {
   const double* m = ctx.xd();
   bool stale = false;
   for (int k = 0; k < outputs_ && !stale; ++k)
     stale = select(ctx, k, static_cast<int>(m[k])) != static_cast<int>(m[k]);
-  return switching::refresh_when(stale, ctx.time());
+  return stale;
 }
 
 }  // namespace blocksim

@@ -55,19 +55,14 @@ void MultiportSwitch::calc_zero_crossings(const Context& ctx, double* g) const {
   g[1] = p > 1 ? switching::tie(c - (p - 0.5), 1.0) : 1.0;
 }
 
-void MultiportSwitch::select(EventContext& ctx, double current) const {
-  ctx.xd_mut()[0] = port_for(ctx.in(0), current);
+// At the start there is no port to keep (0).
+void MultiportSwitch::update_modes(EventContext& ctx, bool keep) const {
+  ctx.xd_mut()[0] = port_for(ctx.in(0), keep ? ctx.xd()[0] : 0.0);
 }
 
-void MultiportSwitch::on_zero_crossing(int, bool, EventContext& ctx) const {
-  select(ctx, ctx.xd()[0]);
-}
-void MultiportSwitch::initialize(EventContext& ctx) const { select(ctx, 0.0); }
-void MultiportSwitch::on_time_event(EventContext& ctx) const { select(ctx, ctx.xd()[0]); }
-
-double MultiportSwitch::next_time_event(const Context& ctx) const {
+bool MultiportSwitch::modes_stale(const Context& ctx) const {
   const double p = ctx.xd()[0];
-  return switching::refresh_when(port_for(ctx.in(0), p) != p, ctx.time());
+  return port_for(ctx.in(0), p) != p;
 }
 
 }  // namespace blocksim

@@ -54,23 +54,19 @@ void Quantizer::calc_zero_crossings(const Context& ctx, double* g) const {
 }
 
 // keep: the current level stays while u is on or between its boundaries.
-void Quantizer::set_levels(EventContext& ctx, bool keep) const {
+void Quantizer::update_modes(EventContext& ctx, bool keep) const {
   const double* u = ctx.input(0);
   double* level = ctx.xd_mut();
   for (int k = 0; k < width_; ++k)
     if (!keep || !boundaries(level[k], q_).agrees(0, u[k])) level[k] = level_for(u[k], q_);
 }
 
-void Quantizer::on_zero_crossing(int, bool, EventContext& ctx) const { set_levels(ctx, true); }
-void Quantizer::initialize(EventContext& ctx) const { set_levels(ctx, false); }
-void Quantizer::on_time_event(EventContext& ctx) const { set_levels(ctx, true); }
-
-double Quantizer::next_time_event(const Context& ctx) const {
+bool Quantizer::modes_stale(const Context& ctx) const {
   const double* u = ctx.input(0);
   const double* level = ctx.xd();
   bool stale = false;
   for (int k = 0; k < width_ && !stale; ++k) stale = !boundaries(level[k], q_).agrees(0, u[k]);
-  return switching::refresh_when(stale, ctx.time());
+  return stale;
 }
 
 }  // namespace blocksim

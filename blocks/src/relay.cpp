@@ -62,22 +62,18 @@ void Relay::calc_zero_crossings(const Context& ctx, double* g) const {
   }
 }
 
-void Relay::set_states(EventContext& ctx) const {
+void Relay::update_modes(EventContext& ctx, bool) const {
   const double* u = ctx.input(0);
   double* on = ctx.xd_mut();
   for (int k = 0; k < p_.width; ++k) on[k] = state_for(u[k], on[k]);
 }
 
-void Relay::on_zero_crossing(int, bool, EventContext& ctx) const { set_states(ctx); }
-void Relay::initialize(EventContext& ctx) const { set_states(ctx); }
-void Relay::on_time_event(EventContext& ctx) const { set_states(ctx); }
-
-double Relay::next_time_event(const Context& ctx) const {
+bool Relay::modes_stale(const Context& ctx) const {
   const double* u = ctx.input(0);
   const double* on = ctx.xd();
   bool stale = false;
   for (int k = 0; k < p_.width; ++k) stale = stale || state_for(u[k], on[k]) != on[k];
-  return switching::refresh_when(stale, ctx.time());
+  return stale;
 }
 
 }  // namespace blocksim

@@ -28,21 +28,17 @@ void SignModeBlock::calc_zero_crossings(const Context& ctx, double* g) const {
 }
 
 // Ties::Middle: the mode is the sign of d alone, whichever event asks.
-void SignModeBlock::set_modes(EventContext& ctx) const {
+void SignModeBlock::update_modes(EventContext& ctx, bool) const {
   double* m = ctx.xd_mut();
   for (int k = 0; k < width_; ++k) m[k] = points_.mode_for(difference(ctx, k), 0);
 }
 
-void SignModeBlock::on_zero_crossing(int, bool, EventContext& ctx) const { set_modes(ctx); }
-void SignModeBlock::initialize(EventContext& ctx) const { set_modes(ctx); }
-void SignModeBlock::on_time_event(EventContext& ctx) const { set_modes(ctx); }
-
-double SignModeBlock::next_time_event(const Context& ctx) const {
+bool SignModeBlock::modes_stale(const Context& ctx) const {
   const double* m = ctx.xd();
   bool stale = false;
   for (int k = 0; k < width_ && !stale; ++k)
     stale = !points_.agrees(static_cast<int>(m[k]), difference(ctx, k));
-  return switching::refresh_when(stale, ctx.time());
+  return stale;
 }
 
 }  // namespace blocksim

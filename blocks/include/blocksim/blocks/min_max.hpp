@@ -23,12 +23,12 @@
 
 #include <string>
 
-#include "blocksim/block.hpp"
+#include "blocksim/blocks/mode_block.hpp"
 #include "blocksim/params.hpp"
 
 namespace blocksim {
 
-class MinMax : public Block {
+class MinMax : public ModeBlock {
  public:
   static constexpr const char* kType = "MinMax";
   static constexpr const char* kDoc =
@@ -43,17 +43,14 @@ class MinMax : public Block {
   void calc_output(const Context& ctx, int port, double* y) const override;
   void calc_partials(const Context& ctx, double* values) const override;
   void calc_zero_crossings(const Context& ctx, double* g) const override;
-  void on_zero_crossing(int index, bool rising, EventContext& ctx) const override;
-  void initialize(EventContext& ctx) const override;
-  double next_time_event(const Context& ctx) const override;
-  void on_time_event(EventContext& ctx) const override;
 
  private:
   // sign_ * candidate j of output element k: the largest score is selected.
   double score(const Context& ctx, int k, int j) const;
   // The best candidate of output element k, keeping `current` on a tie.
   int select(const Context& ctx, int k, int current) const;
-  void reselect(EventContext& ctx, bool keep) const;
+  void update_modes(EventContext& ctx, bool keep) const override;
+  bool modes_stale(const Context& ctx) const override;
 
   double sign_;     // +1 max, -1 min
   bool one_input_;  // candidates are the elements of u

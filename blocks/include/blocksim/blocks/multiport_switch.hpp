@@ -18,12 +18,12 @@
 // | states  | discrete: the selected port p (1..n)                                  |
 #pragma once
 
-#include "blocksim/block.hpp"
+#include "blocksim/blocks/mode_block.hpp"
 #include "blocksim/params.hpp"
 
 namespace blocksim {
 
-class MultiportSwitch : public Block {
+class MultiportSwitch : public ModeBlock {
  public:
   static constexpr const char* kType = "MultiportSwitch";
   static constexpr const char* kDoc =
@@ -37,15 +37,12 @@ class MultiportSwitch : public Block {
   void calc_output(const Context& ctx, int port, double* y) const override;
   void calc_partials(const Context& ctx, double* values) const override;
   void calc_zero_crossings(const Context& ctx, double* g) const override;
-  void on_zero_crossing(int index, bool rising, EventContext& ctx) const override;
-  void initialize(EventContext& ctx) const override;
-  double next_time_event(const Context& ctx) const override;
-  void on_time_event(EventContext& ctx) const override;
 
  private:
   // The port for control c, keeping `current` (0: none) while c is on or between its boundaries.
   double port_for(double c, double current) const;
-  void select(EventContext& ctx, double current) const;
+  void update_modes(EventContext& ctx, bool keep) const override;
+  bool modes_stale(const Context& ctx) const override;
 
   int inputs_, width_;
 };

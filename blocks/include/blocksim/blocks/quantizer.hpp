@@ -16,12 +16,12 @@
 // | states  | discrete: level k per element (y = k interval)                   |
 #pragma once
 
-#include "blocksim/block.hpp"
+#include "blocksim/blocks/mode_block.hpp"
 #include "blocksim/params.hpp"
 
 namespace blocksim {
 
-class Quantizer : public Block {
+class Quantizer : public ModeBlock {
  public:
   static constexpr const char* kType = "Quantizer";
   static constexpr const char* kDoc = "Quantizer: y = interval * round(u / interval).";
@@ -33,13 +33,10 @@ class Quantizer : public Block {
   explicit Quantizer(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
   void calc_zero_crossings(const Context& ctx, double* g) const override;
-  void on_zero_crossing(int index, bool rising, EventContext& ctx) const override;
-  void initialize(EventContext& ctx) const override;
-  double next_time_event(const Context& ctx) const override;
-  void on_time_event(EventContext& ctx) const override;
 
  private:
-  void set_levels(EventContext& ctx, bool keep) const;
+  void update_modes(EventContext& ctx, bool keep) const override;
+  bool modes_stale(const Context& ctx) const override;
 
   double q_;
   int width_;

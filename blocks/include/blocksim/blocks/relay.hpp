@@ -20,12 +20,12 @@
 // | states  | discrete: per element 1 (on) or 0 (off)                                           |
 #pragma once
 
-#include "blocksim/block.hpp"
+#include "blocksim/blocks/mode_block.hpp"
 #include "blocksim/params.hpp"
 
 namespace blocksim {
 
-class Relay : public Block {
+class Relay : public ModeBlock {
  public:
   static constexpr const char* kType = "Relay";
   static constexpr const char* kDoc =
@@ -43,14 +43,11 @@ class Relay : public Block {
   explicit Relay(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
   void calc_zero_crossings(const Context& ctx, double* g) const override;
-  void on_zero_crossing(int index, bool rising, EventContext& ctx) const override;
-  void initialize(EventContext& ctx) const override;
-  double next_time_event(const Context& ctx) const override;
-  void on_time_event(EventContext& ctx) const override;
 
  private:
   double state_for(double u, double on) const;
-  void set_states(EventContext& ctx) const;
+  void update_modes(EventContext& ctx, bool keep) const override;
+  bool modes_stale(const Context& ctx) const override;
 
   Params p_;
 };

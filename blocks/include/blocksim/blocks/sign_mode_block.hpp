@@ -6,23 +6,19 @@
 // (switching::Ties::Middle), so an input sitting exactly on the switching point gets its own
 // branch and leaving it either way fires a crossing. Two zero crossings per element, g = d:
 // `up` (watched while the mode is <= 0; "<up> (rising)": d went above 0) and `down` (watched
-// while the mode is >= 0). The mode is set from d in initialize(), at each crossing, and by a
-// mode refresh (a time event at that instant) when d jumps at another block's event; see
-// blocksim/blocks/switching.hpp. A derived block adds its ports and its branch formulas.
+// while the mode is >= 0). The mode is set from d at the start, at each crossing, and by a mode
+// refresh when d jumps at another block's event (ModeBlock); see blocksim/blocks/switching.hpp. A
+// derived block adds its ports and its branch formulas.
 #pragma once
 
-#include "blocksim/block.hpp"
+#include "blocksim/blocks/mode_block.hpp"
 #include "blocksim/blocks/switching.hpp"
 
 namespace blocksim {
 
-class SignModeBlock : public Block {
+class SignModeBlock : public ModeBlock {
  public:
   void calc_zero_crossings(const Context& ctx, double* g) const final;
-  void on_zero_crossing(int index, bool rising, EventContext& ctx) const final;
-  void initialize(EventContext& ctx) const final;
-  double next_time_event(const Context& ctx) const final;
-  void on_time_event(EventContext& ctx) const final;
 
  protected:
   struct Difference {
@@ -38,7 +34,8 @@ class SignModeBlock : public Block {
 
  private:
   double difference(const Context& ctx, int k) const;
-  void set_modes(EventContext& ctx) const;
+  void update_modes(EventContext& ctx, bool keep) const final;
+  bool modes_stale(const Context& ctx) const final;
 
   Difference d_;
   switching::Points points_;  // lo = hi = 0, Ties::Middle
