@@ -1,18 +1,16 @@
 #!/usr/bin/env bash
-# The installed package as a user sees it: install blocksim into a temporary prefix, build
-# examples/custom_block against it (a program and a plugin), run the program, run the plugin's
-# diagram through the installed CLI, and through Python; all checked against the closed form.
+# The installed package as a user sees it: the shell commands of docs/custom-blocks.md, run as
+# written (tests/python/doc_commands.py), with the sources here and a temporary install prefix.
+# They install blocksim from build/ (already built: the build step only checks it), build
+# examples/custom_block against the installed package (a program and a plugin), run the program,
+# and run the plugin's diagrams through the installed CLI; then check.py checks the CLI's results
+# and the plugin from Python against the closed forms.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 prefix=$(mktemp -d)
-trap 'rm -rf "$prefix"' EXIT
-cmake --install build --prefix "$prefix" > /dev/null
-ex=examples/custom_block
-rm -rf $ex/build
-cmake -S $ex -B $ex/build -DCMAKE_PREFIX_PATH="$prefix" > /dev/null
-cmake --build $ex/build -j"$(nproc)"
-$ex/build/custom_block_demo
-"$prefix/bin/blocksim" run --allow-plugins $ex/diagram.json --out $ex/build/results.csv -q
-"$prefix/bin/blocksim" --plugin $ex/build/librate_limited_lag.so describe RateLimitedLag > /dev/null
-.venv/bin/python $ex/check.py $ex/build/results.csv
+work=$(mktemp -d)
+trap 'rm -rf "$prefix" "$work"' EXIT
+rm -rf examples/custom_block/build  # where this test used to build; the page copies the folder
+.venv/bin/python tests/python/doc_commands.py --src "$PWD" --prefix "$prefix" --cwd "$work" \
+  --then "'$PWD/.venv/bin/python' check.py lag.csv stick_slip_results.json"
 echo "consumer test: ok"
