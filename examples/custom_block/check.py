@@ -58,5 +58,29 @@ ts = np.array(out["t"])
 v_err = np.max(np.abs(np.array(out["signals"]["mass.v"]) - stick_slip_closed_form(ts)))
 print(f"StickSlipMass plugin via CLI: stop at {T_STOP:.10f} (|error| {stop_err:.2g}), breakaway at "
       f"{T_BREAK:.10f} (|error| {break_err:.2g}), max |v error| {v_err:.3g}")
-ok = max(cli_err, py_err, json_err, v_err) < 1e-6 and stop_err < 1e-8 and break_err < 1e-8
+# Steps of F (Sum of 0 -> -2 at t = 1 and 0 -> +2 at t = 3) into a mass at rest: the jump past
+# -breakaway makes it slide backwards at once (a mode refresh at t = 1, v = -(t - 1)); with F = 0
+# from t = 3 kinetic friction brakes it, v = -2 + (t - 3), and it sticks at t = 5.
+d = blocksim.Diagram()
+d.add("Step", "push", time=1.0, final=-2.0)
+d.add("Step", "release", time=3.0, final=2.0)
+d.add("Sum", "force", signs="++")
+d.add("StickSlipMass", "mass", mass=1.0, kinetic=1.0, breakaway=1.5)
+d.connect("push.y", "force.u1")
+d.connect("release.y", "force.u2")
+d.connect("force.y", "mass.F")
+r = d.simulate(6.0, dt=1e-3, rtol=1e-10, atol=1e-12)
+steps_v = np.where(r.t <= 1, 0.0, np.where(r.t <= 3, -(r.t - 1), np.minimum(0.0, -2 + (r.t - 3))))
+steps_err = np.max(np.abs(r["mass.v"] - steps_v))
+mass_events = [(t, what) for t, block, what in r.events if block == "mass"]
+steps_ok = [round(t, 8) for t, _ in mass_events] == [1.0, 5.0] and "stop" in mass_events[1][1]
+try:
+    d.add("StickSlipMass", "bad", kinetic=2.0, breakaway=1.0)
+    refused = ""
+except blocksim.ParamError as e:
+    refused = str(e)
+print(f"StickSlipMass plugin via Python, steps of F: events {mass_events}, max |v error| "
+      f"{steps_err:.3g}; breakaway < kinetic refused: {refused}")
+steps_ok = steps_ok and steps_err < 1e-6 and "breakaway" in refused
+ok = max(cli_err, py_err, json_err, v_err) < 1e-6 and stop_err < 1e-8 and break_err < 1e-8 and steps_ok
 sys.exit(0 if ok else 1)  # NaN (a missing event) fails the comparisons
