@@ -14,13 +14,21 @@ option(BLOCKSIM_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(BLOCKSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(BLOCKSIM_BUILD_PYTHON "Build the Python module blocksim._core (set by pip install .)" OFF)
 option(BLOCKSIM_FUZZ "Build the libFuzzer targets (tests/fuzz/; clang only, ASan+UBSan)" OFF)
+option(BLOCKSIM_BUILD_EXAMPLES "Build the C++ examples (examples/)" ON)
 
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
              sunmatrixband sunlinsolband sunmatrixsparse sunlinsolklu)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(muparser REQUIRED)
-find_package(CLI11 REQUIRED)
+# The command line (core/cli, design/cli, ensemble/cli) needs CLI11, header-only. A Python build
+# (SKBUILD) goes without it when it is missing: the wheel's `blocksim` command then says so.
+if(SKBUILD)
+  find_package(CLI11 QUIET)
+else()
+  find_package(CLI11 REQUIRED)
+endif()
+set(BLOCKSIM_WITH_CLI ${CLI11_FOUND})
 
 # Warnings as errors on our own targets only.
 add_library(blocksim_warnings INTERFACE)
@@ -45,7 +53,9 @@ add_subdirectory(core)
 add_subdirectory(blocks)
 add_subdirectory(design)
 add_subdirectory(ensemble)
-add_subdirectory(examples)
+if(BLOCKSIM_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 if(BLOCKSIM_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

@@ -4,8 +4,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-APT_PACKAGES="build-essential cmake git pkg-config libsundials-dev libsuitesparse-dev libeigen3-dev
-  nlohmann-json3-dev
+APT_PACKAGES="build-essential cmake ninja-build ccache git pkg-config
+  libsundials-dev libsuitesparse-dev libeigen3-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libmuparser-dev libcli11-dev clang-format graphviz
   python3-dev python3-venv"
 # shellcheck disable=SC2086
@@ -20,6 +20,7 @@ if [ ! -f "$stamp" ] || ! cmp -s python/requirements-dev.txt "$stamp"; then
   cp python/requirements-dev.txt "$stamp"
 fi
 
+source .ci/build-env.sh
 echo "== building blocksim (build/)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build-configure.log 2>&1 || { cat build-configure.log; exit 1; }
 rm -f build-configure.log

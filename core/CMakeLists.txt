@@ -48,11 +48,13 @@ target_link_libraries(blocksim
 set_target_properties(blocksim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 include(GNUInstallDirs)
-add_executable(blocksim_cli cli/main.cpp cli/analysis_commands.cpp)
-set_target_properties(blocksim_cli PROPERTIES OUTPUT_NAME blocksim)
-target_link_libraries(blocksim_cli PRIVATE blocksim CLI11::CLI11 blocksim_warnings)
-target_compile_definitions(blocksim_cli PRIVATE BLOCKSIM_VERSION="${PROJECT_VERSION}")
-set_target_properties(blocksim_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+if(BLOCKSIM_WITH_CLI)
+  add_executable(blocksim_cli cli/main.cpp cli/analysis_commands.cpp)
+  set_target_properties(blocksim_cli PROPERTIES OUTPUT_NAME blocksim)
+  target_link_libraries(blocksim_cli PRIVATE blocksim CLI11::CLI11 blocksim_warnings)
+  target_compile_definitions(blocksim_cli PRIVATE BLOCKSIM_VERSION="${PROJECT_VERSION}")
+  set_target_properties(blocksim_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
 
 # Installation: headers, library, CLI and the CMake package (not inside a Python wheel, where
 # python/CMakeLists.txt installs the library next to the module instead).

@@ -19,10 +19,13 @@ target_link_libraries(blocksim_design PUBLIC blocksim blocksim_blocks PRIVATE $<
 
 # The CLI's design commands, linked into the blocksim executable (core/cli/main.cpp calls
 # add_design_commands()).
-add_library(blocksim_design_cli OBJECT cli/design_commands.cpp)
-target_include_directories(blocksim_design_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(blocksim_design_cli PUBLIC blocksim_design CLI11::CLI11 PRIVATE blocksim_warnings)
-target_link_libraries(blocksim_cli PRIVATE blocksim_design_cli)
+if(BLOCKSIM_WITH_CLI)
+  add_library(blocksim_design_cli OBJECT cli/design_commands.cpp)
+  target_include_directories(blocksim_design_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+  target_link_libraries(blocksim_design_cli PUBLIC blocksim_design CLI11::CLI11
+                        PRIVATE blocksim_warnings)
+  target_link_libraries(blocksim_cli PRIVATE blocksim_design_cli)
+endif()
 
 if(NOT SKBUILD)
   include(GNUInstallDirs)

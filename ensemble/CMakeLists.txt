@@ -20,12 +20,14 @@ target_compile_options(blocksim_ensemble PRIVATE -ffp-contract=off)
 # The CLI's sweep command, linked into the blocksim executable (core/cli/main.cpp calls
 # add_sweep_command()). It shares the design commands' option flags (design/cli/table_flags.hpp)
 # and the CLI's exit codes and Ctrl-C handling (core/cli/cli_common.hpp).
-add_library(blocksim_ensemble_cli OBJECT cli/sweep_command.cpp)
-target_include_directories(blocksim_ensemble_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli
-                           PRIVATE ${PROJECT_SOURCE_DIR}/core/cli)
-target_link_libraries(blocksim_ensemble_cli PUBLIC blocksim_ensemble blocksim_design_cli CLI11::CLI11
-                      PRIVATE blocksim_warnings)
-target_link_libraries(blocksim_cli PRIVATE blocksim_ensemble_cli)
+if(BLOCKSIM_WITH_CLI)
+  add_library(blocksim_ensemble_cli OBJECT cli/sweep_command.cpp)
+  target_include_directories(blocksim_ensemble_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli
+                             PRIVATE ${PROJECT_SOURCE_DIR}/core/cli)
+  target_link_libraries(blocksim_ensemble_cli PUBLIC blocksim_ensemble blocksim_design_cli
+                        CLI11::CLI11 PRIVATE blocksim_warnings)
+  target_link_libraries(blocksim_cli PRIVATE blocksim_ensemble_cli)
+endif()
 
 if(NOT SKBUILD)
   include(GNUInstallDirs)

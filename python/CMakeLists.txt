@@ -20,7 +20,16 @@ target_link_libraries(_core PRIVATE blocksim blocksim_design blocksim_ensemble b
 target_compile_options(_core PRIVATE -Wno-shadow)
 set_target_properties(_core PROPERTIES INSTALL_RPATH "$ORIGIN")
 install(TARGETS _core LIBRARY DESTINATION blocksim)
-install(TARGETS blocksim LIBRARY DESTINATION blocksim)
+# One file: a wheel holds no symlinks, so libblocksim.so, .so.0 and .so.0.1.0 would be three
+# copies. The soname stays libblocksim.so.0, the one plugins built elsewhere link against.
+set_target_properties(blocksim PROPERTIES VERSION 0)
+install(TARGETS blocksim LIBRARY DESTINATION blocksim NAMELINK_SKIP)
+# The command line, next to the library (blocksim/bin/blocksim), run by the `blocksim` console
+# script of the wheel (blocksim/_cli.py). Without CLI11 at build time there is none.
+if(TARGET blocksim_cli)
+  set_target_properties(blocksim_cli PROPERTIES INSTALL_RPATH "$ORIGIN/..")
+  install(TARGETS blocksim_cli RUNTIME DESTINATION blocksim/bin)
+endif()
 # The diagrams the paper reproduction runs (python -m blocksim.paper), as package data laid out
 # like the source tree's diagrams/ (paper/ with its subsystems, and the non-paper loop of the
 # generalisation), so the job runs from an installed package.
