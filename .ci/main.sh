@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash .ci/setup.sh
+source .ci/build-env.sh  # the package build reuses build/'s objects through ccache
 echo "== Python package (pip install .)"
 .venv/bin/python -m pip install -q .
 echo "== paper reproduction"
