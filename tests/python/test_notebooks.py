@@ -32,4 +32,5 @@ def test_notebook_runs(path, tmp_path, monkeypatch):
 
 
 def test_there_are_three_notebooks():
-    assert {p.name for p in NOTEBOOKS} >= {"quickstart.ipynb", "json_sweep.ipynb", "python_block.ipynb"}
+    assert {p.name for p in NOTEBOOKS} >= {"quickstart.ipynb", "json_sweep.ipynb", "python_block.ipynb",
+                                           "e2_brake_step_by_step.ipynb"}
