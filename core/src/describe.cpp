@@ -9,22 +9,9 @@
 namespace blocksim {
 namespace {
 
-std::shared_ptr<Block> sample(const BlockType& t) {
-  try {
-    return t.create(Json::object());
-  } catch (const Error&) {
-    return nullptr;  // a type with required parameters has no default instance
-  }
-}
-
 std::string value_text(const Json& v) {
   if (v.is_string()) return "\"" + v.get<std::string>() + "\"";
   return v.dump();
-}
-
-std::string check_text(const ParamSpec& s) {
-  const std::string c = s.check.describe();
-  return c == "any finite number" ? "" : c;
 }
 
 std::string ports_text(const Block& b) {
@@ -97,18 +84,31 @@ std::string aliases_text(const Registry& r, const std::string& type) {
 
 }  // namespace
 
+std::shared_ptr<Block> default_instance(const BlockType& t) {
+  try {
+    return t.create(Json::object());
+  } catch (const Error&) {
+    return nullptr;  // a type with required parameters has no default instance
+  }
+}
+
+std::string allowed_text(const ParamSpec& s) {
+  const std::string c = s.check.describe();
+  return c == "any finite number" ? "" : c;
+}
+
 std::string describe_text(const Registry& r, const std::string& type) {
   const BlockType& t = r.get(type);
   std::ostringstream os;
   os << t.name << ": " << t.doc << "\n";
   if (const std::string a = aliases_text(r, t.name); !a.empty()) os << a << "\n";
-  if (auto b = sample(t)) os << "with default parameters:\n" << ports_text(*b);
+  if (auto b = default_instance(t)) os << "with default parameters:\n" << ports_text(*b);
   os << "parameters:\n";
   for (const auto& s : t.params) {
     os << "  " << s.name << " (" << to_string(s.kind);
     if (!s.unit.empty()) os << ", " << s.unit;
     os << ") = " << value_text(t.defaults[s.name]);
-    if (const auto c = check_text(s); !c.empty()) os << ", " << c;
+    if (const auto c = allowed_text(s); !c.empty()) os << ", " << c;
     os << ": " << s.doc << "\n";
   }
   return os.str();
@@ -129,7 +129,7 @@ std::string describe_markdown(const Registry& r) {
     const BlockType& t = r.get(name);
     os << "\n## " << name << "\n\n" << t.doc << "\n\n";
     if (const std::string a = aliases_text(r, name); !a.empty()) os << a << "\n\n";
-    if (auto b = sample(t)) {
+    if (auto b = default_instance(t)) {
       os << "| port | direction | width (default parameters) | notes |\n|---|---|---|---|\n";
       for (const auto& p : b->inputs())
         os << "| `" << p.name << "` | in | " << p.width << " | " << (p.optional ? "optional" : "")
@@ -155,7 +155,7 @@ std::string param_table_markdown(const std::vector<ParamSpec>& specs, const Json
       doc.replace(i, 1, "\\|");
     os << "| `" << s.name << "` | " << to_string(s.kind) << " | `"
        << (defaults.contains(s.name) ? value_text(defaults[s.name]) : "") << "` | " << s.unit
-       << " | " << check_text(s) << " | " << doc << " |\n";
+       << " | " << allowed_text(s) << " | " << doc << " |\n";
   }
   return os.str();
 }
@@ -175,7 +175,7 @@ std::string describe_sim_options_text() {
     os << "  " << s.name << " (" << to_string(s.kind);
     if (!s.unit.empty()) os << ", " << s.unit;
     os << ") = " << value_text(defaults[s.name]);
-    if (const auto c = check_text(s); !c.empty()) os << ", " << c;
+    if (const auto c = allowed_text(s); !c.empty()) os << ", " << c;
     os << ": " << s.doc << "\n";
   }
   return os.str();

@@ -44,7 +44,14 @@ const Block& Diagram::insert(BlockEntry e) {
   if (e.subsystem && e.subsystem->depth() + 1 > kMaxSubsystemDepth)
     throw DiagramError("subsystems nested deeper than " + std::to_string(kMaxSubsystemDepth),
                        "flatten some levels of the hierarchy");
-  index_[e.name] = entries_.size();
+  entries_.push_back(std::move(e));
+  index_entry(entries_.size() - 1);
+  return *entries_.back().block;
+}
+
+void Diagram::index_entry(std::size_t i) {
+  const BlockEntry& e = entries_[i];
+  index_[e.name] = i;
   drivers_.emplace_back(e.block->inputs().size(), -1);
   int position = -1;
   if (!e.subsystem && dynamic_cast<const Inport*>(e.block.get())) {
@@ -56,8 +63,20 @@ const Block& Diagram::insert(BlockEntry e) {
   }
   port_position_.push_back(position);
   if (e.subsystem) depth_ = std::max(depth_, e.subsystem->depth() + 1);
-  entries_.push_back(std::move(e));
-  return *entries_.back().block;
+}
+
+void Diagram::rebuild_indexes() {
+  index_.clear();
+  drivers_.clear();
+  inports_.clear();
+  outports_.clear();
+  port_position_.clear();
+  depth_ = 0;
+  for (std::size_t i = 0; i < entries_.size(); ++i) index_entry(i);
+  for (std::size_t k = 0; k < connections_.size(); ++k) {
+    const PortRef& to = connections_[k].to;
+    drivers_[index_.at(to.block)][to.port] = static_cast<int>(k);
+  }
 }
 
 const Block& Diagram::add(const std::string& type, const std::string& name, const Json& params,
@@ -174,6 +193,44 @@ void Diagram::connect(const PortRef& from, const PortRef& to) {
   check_widths(*src.block, from, *dst.block, to);
   drivers_[entry_index(to.block)][to.port] = static_cast<int>(connections_.size());
   connections_.push_back({from, to});
+}
+
+void Diagram::remove(const std::string& name) {
+  entry(name);  // throws "unknown block" with a hint
+  entries_.erase(entries_.begin() + static_cast<std::ptrdiff_t>(index_.at(name)));
+  connections_.erase(std::remove_if(connections_.begin(), connections_.end(),
+                                    [&](const Connection& c) {
+                                      return c.from.block == name || c.to.block == name;
+                                    }),
+                     connections_.end());
+  rebuild_indexes();
+}
+
+std::string Diagram::disconnect(const std::string& to) {
+  const PortRef input = input_ref(to);
+  const Connection* c = driver_of(input);
+  if (!c) {
+    std::vector<std::string> driven;
+    for (const auto& k : connections_)
+      if (k.to.block == input.block) driven.push_back(port_name(k.to, false));
+    throw DiagramError("input " + port_name(input, false) + " is not connected",
+                       "connected inputs of " + input.block + ": " + list(driven));
+  }
+  const std::string from = port_name(c->from, true);
+  connections_.erase(connections_.begin() + (c - connections_.data()));
+  rebuild_indexes();
+  return from;
+}
+
+void Diagram::disconnect(const std::string& from, const std::string& to) {
+  const PortRef output = output_ref(from), input = input_ref(to);
+  const Connection* c = driver_of(input);
+  if (!c || c->from.block != output.block || c->from.port != output.port)
+    throw DiagramError(
+        "no connection " + port_name(output, true) + " -> " + port_name(input, false),
+        c ? port_name(input, false) + " is driven by " + port_name(c->from, true)
+          : port_name(input, false) + " is not connected");
+  disconnect(to);
 }
 
 void Diagram::check_widths(const Block& src, const PortRef& from, const Block& dst,

@@ -62,6 +62,13 @@ std::string canonical(const std::string& path) {
   return realpath(path.c_str(), resolved) ? std::string(resolved) : std::string();
 }
 
+// An override's target as the caller wrote it (LoadOptions::override_syntax).
+std::string override_text(const LoadOptions& o, const std::string& target) {
+  std::string out = o.override_syntax;
+  const auto at = out.find('%');
+  return at == std::string::npos ? out + " " + target : out.replace(at, 1, target);
+}
+
 // State shared by every document of one load: options, problems, files read, budgets.
 struct Session {
   Session(const Registry& r, const LoadOptions& o) : registry(r), options(o) {}
@@ -181,7 +188,10 @@ class Loader {
         if (doc.contains("parameters") && doc["parameters"].is_object())
           for (auto p = doc["parameters"].begin(); p != doc["parameters"].end(); ++p)
             own.push_back(p.key());
-        problem("", "no parameter " + quoted(it.key()) + " to set", suggestion_hint(it.key(), own));
+        // At the top the overrides are the caller's; below, a masked subsystem's values.
+        const std::string by = depth == 0 ? override_text(session_.options, it.key()) + ": " : "";
+        problem("", by + "no parameter " + quoted(it.key()) + " to set",
+                suggestion_hint(it.key(), own));
         continue;
       }
       params.define(it.key(), it.value());
@@ -614,22 +624,23 @@ class Loader {
 };
 
 void apply_block_overrides(DiagramFile& f, const std::vector<Override>& block_overrides,
-                           const Registry& registry, std::vector<std::string>& problems) {
+                           const Session& session, std::vector<std::string>& problems) {
   for (const auto& o : block_overrides) {
     const auto dot = o.target.find('.');
     const std::string block = o.target.substr(0, dot), param = o.target.substr(dot + 1);
     try {
       const BlockEntry& e = f.diagram.entry(block);
       if (e.subsystem || e.params.is_null())
-        throw ParamError(param, "--set on a subsystem or custom block is not supported",
+        throw ParamError(param,
+                         "setting a parameter of a subsystem or custom block is not supported",
                          "set a diagram parameter instead");
       DiagramParameters table;
       for (auto it = f.parameters.begin(); it != f.parameters.end(); ++it)
         table.define(it.key(), it.value());
       f.diagram.set_params(block, {{param, o.value.is_string() ? table.resolve(o.value) : o.value}},
-                           registry);
+                           session.registry);
     } catch (const Error& e) {
-      problems.push_back("--set " + o.target + ": " + e.what());
+      problems.push_back(override_text(session.options, o.target) + ": " + e.what());
     }
   }
 }
@@ -671,7 +682,7 @@ DiagramFile finish(std::shared_ptr<const Json> source, const std::string& origin
   const std::string self = path.empty() ? "" : canonical(path);
   loader.build(doc, origin, "", base_dir, {}, param_overrides,
                self.empty() ? std::vector<std::string>{} : std::vector<std::string>{self}, out, 0);
-  if (problems.empty()) apply_block_overrides(out, block_overrides, session.registry, problems);
+  if (problems.empty()) apply_block_overrides(out, block_overrides, session, problems);
   out.unchecked = session.unchecked;
   out.notes = session.notes;
   if (problems.empty() && out.unchecked.empty()) {

@@ -2,10 +2,10 @@
 
     import blocksim
     d = blocksim.Diagram()
-    d.add("Step", "ref", time=0)
-    d.add("PID", "pid", kp=17, ki=200)
-    d.add("TransferFunction", "motor", num=[1], den=[1, 2, 0])
-    d.connect("ref.y", "pid.r"); d.connect("motor.y", "pid.y"); d.connect("pid.u", "motor.u")
+    ref = d.add("Step", "ref", time=0)
+    pid = d.add("PID", "pid", kp=17, ki=200)      # help(blocksim.blocks.PID) documents it
+    motor = d.add("TransferFunction", "motor", num=[1], den=[1, 2, 0])
+    d.connect(ref.y, pid.r); d.connect(motor.y, pid.y); d.connect(pid.u, motor.u)
     r = d.simulate(0.5, dt=1e-3)
     r["motor.y"]            # NumPy view, no copy
     r.plot()
@@ -14,14 +14,18 @@ The engine is the same C++ library as the `blocksim` command; this package is a 
 """
 from . import _core
 from ._core import (Block, Context, DiagramError, Error, Interrupted, Model, ParamError,
-                    Result, Snapshot, SolverError, block_params, block_types, describe, json_schema,
+                    Result, Snapshot, SolverError, block_params, block_types, json_schema,
                     load_plugin)
+from . import blocks  # blocksim.blocks.PID: help() and completion per block type
+from .block_docs import BlockDescription, describe
 from .diagram import Diagram, load
+from .handles import BlockPorts, BlockRef, PortRef
 from . import results as _results  # adds Result.plot / to_pandas / _repr_html_
 
-__all__ = ["Block", "Context", "Diagram", "DiagramError", "Error", "Interrupted", "Model",
-           "ParamError", "Result", "Snapshot", "SolverError", "block_params", "block_types", "describe", "json_schema",
-           "load", "load_plugin"]
+__all__ = ["Block", "BlockDescription", "BlockPorts", "BlockRef", "Context", "Diagram",
+           "DiagramError", "Error", "Interrupted", "Model", "ParamError", "PortRef", "Result",
+           "Snapshot", "SolverError", "block_params", "block_types", "blocks", "describe",
+           "json_schema", "load", "load_plugin"]
 __version__ = "0.1.0"
 
 # Control-design tools (docs/design-tools.md).

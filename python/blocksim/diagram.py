@@ -1,6 +1,8 @@
 """The Python face of a diagram: building, loading, saving, simulating, notebook display."""
 from __future__ import annotations
 
+import builtins
+import inspect
 import json
 import os
 import shutil
@@ -9,7 +11,11 @@ import warnings
 from typing import Any, Iterable, Mapping
 
 from . import _core
+from .blocks import BlockType
+from .handles import BlockPorts, BlockRef
 
+# How messages name an entry of simulate(params=...) ("%" stands for its key).
+_PARAMS_SYNTAX = 'params={"%": ...}'
 _SOLVER_ALIASES = {"BDF": "bdf", "Adams": "adams", "bdf": "bdf", "adams": "adams"}
 
 
@@ -17,9 +23,13 @@ class Diagram:
     """Blocks by name and their connections, plus default simulation settings.
 
     Every block, built-in or plugin, is created through the registry:
-    ``d.add("PID", "pid", kp=17, ki=200)``; Python-defined blocks (subclasses of
-    ``blocksim.Block``) go in with ``d.add_block(name, block)``.
+    ``pid = d.add("PID", "pid", kp=17, ki=200)``; Python-defined blocks (subclasses of
+    ``blocksim.Block``) go in with ``d.add_block(name, block)``. Adding returns a handle, the
+    block's name with its ports as attributes: ``d.connect(ref.y, pid.r)``; ``d["pid"]`` gives
+    it again.
     """
+
+    _document: Any  # the parsed file, between _from_core and load()
 
     def __init__(self, description: str = ""):
         self._d = _core.Diagram()
@@ -32,29 +42,42 @@ class Diagram:
         self.plugins: list[str] = []  # the plugin libraries the file listed (resolved paths)
 
     # --- building ---
-    def add(self, type: str, name: str, **params) -> str:
-        """Add a block of a registered type (``blocksim.block_types()`` lists them,
-        ``blocksim.describe(type)`` documents one; Simulink's names such as "TransferFcn" are
-        accepted with a warning); returns its name."""
+    def add(self, type: str | builtins.type[BlockType] | BlockType, name: str,
+            **params: Any) -> BlockRef:
+        """Add a block of a registered type and return its handle (the name, a ``str``, whose
+        attributes are its ports: ``pid.u`` is "pid.u").
+
+        ``type`` is a type's name ("PID"), a class of ``blocksim.blocks`` (``blocksim.blocks.PID``)
+        or an instance of one holding parameters (``blocksim.blocks.PID(kp=2)``; ``params``
+        add to them). ``blocksim.block_types()`` lists the types, ``blocksim.describe("PID")`` or
+        ``help(blocksim.blocks.PID)`` documents one. Simulink's names such as "TransferFcn" are
+        accepted with a warning."""
+        if isinstance(type, BlockType):
+            params = {**type.params, **params}
+            type = type.type_name
+        elif inspect.isclass(type) and issubclass(type, BlockType):
+            type = type.type_name
         self._d.add(type, name, params)
         if self._d.block_type(name) != type:
             warnings.warn(f'"{type}" is Simulink\'s name; added as {self._d.block_type(name)}',
                           stacklevel=2)
         self._source = None
-        return name
+        return BlockRef(name, self)
 
-    def add_block(self, name: str, block: "_core.Block", type: str | None = None) -> str:
-        """Add a Python-defined block (a ``blocksim.Block`` subclass instance)."""
+    def add_block(self, name: str, block: "_core.Block", type: str | None = None) -> BlockRef:
+        """Add a Python-defined block (a ``blocksim.Block`` subclass instance); returns its
+        handle."""
         self._d.add_block(name, block, type or block.__class__.__name__)
         self._python_blocks[name] = block
         self._source = None
-        return name
+        return BlockRef(name, self)
 
-    def add_subsystem(self, name: str, diagram: "Diagram") -> str:
-        """Add ``diagram`` (copied) as a block; its Inport/Outport blocks become the ports."""
+    def add_subsystem(self, name: str, diagram: "Diagram") -> BlockRef:
+        """Add ``diagram`` (copied) as a block; its Inport/Outport blocks become the ports.
+        Returns its handle."""
         self._d.add_subsystem(name, diagram._d)
         self._source = None
-        return name
+        return BlockRef(name, self)
 
     def set_params(self, name: str, **params) -> None:
         """Change parameters of block ``name`` in place: the block is re-created with them and
@@ -63,11 +86,28 @@ class Diagram:
         self._source = None
 
     def connect(self, src: str, *dsts: str) -> None:
-        """Connect output ``src`` ("block.port") to one or more inputs."""
+        """Connect output ``src`` ("block.port", or a handle's port: ``ref.y``) to one or more
+        inputs."""
         if not dsts:
             raise TypeError("connect(src, dst, ...) needs at least one destination")
         for dst in dsts:
             self._d.connect(src, dst)
+        self._source = None
+
+    def disconnect(self, *ports: str) -> None:
+        """Remove a connection: ``disconnect(dst)`` the one into input ``dst``,
+        ``disconnect(src, dst)`` the one from ``src`` to ``dst`` (an error when ``dst`` is
+        driven by something else). Raises DiagramError when there is no such connection."""
+        if len(ports) not in (1, 2):
+            raise TypeError("disconnect(dst) or disconnect(src, dst)")
+        self._d.disconnect(*ports)
+        self._source = None
+
+    def remove(self, name: str) -> None:
+        """Remove block ``name`` and every connection into or out of it (DiagramError, with a
+        "did you mean", for an unknown name)."""
+        self._d.remove(name)
+        self._python_blocks.pop(name, None)
         self._source = None
 
     # --- inspection ---
@@ -75,8 +115,23 @@ class Diagram:
     def blocks(self) -> list[str]:
         return self._d.block_names()
 
+    def block(self, name: str) -> BlockRef:
+        """The handle of block ``name`` (also ``d[name]``); DiagramError for an unknown name."""
+        self._d.block_type(name)  # checks the name, with a "did you mean" hint
+        return BlockRef(name, self)
+
+    __getitem__ = block
+
+    def __contains__(self, name: object) -> bool:
+        return isinstance(name, str) and self._d.has_block(name)
+
     def block_type(self, name: str) -> str:
         return self._d.block_type(name)
+
+    def ports(self, name: str) -> BlockPorts:
+        """Block ``name``'s inputs and outputs, each a dict port name -> width, in order."""
+        p = self._d.ports(name)
+        return BlockPorts(dict(p["inputs"]), dict(p["outputs"]))
 
     def block_params(self, name: str) -> dict:
         return self._d.block_params(name)
@@ -146,7 +201,8 @@ class Diagram:
                     "(without Python-defined blocks); set block parameters (\"block.param\") "
                     "instead")
             _, (origin, doc), base_dir = self._source
-            copy = _from_core(*_core.load_json(doc, origin, base_dir, dict(params), False))
+            copy = _from_core(*_core.load_json(doc, origin, base_dir, dict(params), False,
+                                               _PARAMS_SYNTAX))
             copy._source = self._source
             return copy
         copy = Diagram(self.description)
@@ -154,7 +210,11 @@ class Diagram:
         copy._d = self._d.copy()
         for target, value in params.items():
             block, param = target.split(".", 1)
-            copy._d.set_params(block, {param: value})
+            try:
+                copy._d.set_params(block, {param: value})
+            except _core.Error as e:  # say which entry of params= it was
+                raise builtins.type(e)(_PARAMS_SYNTAX.replace("%", target) + ": " + str(e)) \
+                    from None
         return copy
 
     # --- saving and display ---
@@ -195,12 +255,16 @@ def load(source: str | os.PathLike | Mapping, overrides: Mapping[str, Any] | Non
     """
     ov = dict(overrides or {})
     ov.update(parameters)
+    # Messages name a bad override as it was passed (one spelling per call: the keywords' when
+    # only keywords were given).
+    syntax = "load(..., %=...)" if parameters and not overrides else 'overrides={"%": ...}'
     if isinstance(source, Mapping):
-        d = _from_core(*_core.load_json(dict(source), "<dict>", base_dir, ov, allow_plugins))
+        d = _from_core(*_core.load_json(dict(source), "<dict>", base_dir, ov, allow_plugins,
+                                        syntax))
         d._source = ("dict", ("<dict>", dict(source)), base_dir)
     else:
         path = os.fspath(source)
-        d = _from_core(*_core.load_file(path, ov, allow_plugins))
+        d = _from_core(*_core.load_file(path, ov, allow_plugins, syntax))
         # The document as parsed, so that params= re-evaluates it without reading the file again.
         d._source = ("file", (path, d._document), os.path.dirname(path) or ".")
     del d._document
@@ -221,5 +285,5 @@ def _from_core(core, options, info) -> Diagram:
 
 
 # The settings in simulate()'s docstring come from the engine's table, like the file format's.
-Diagram.simulate.__doc__ += "\n".join(
+Diagram.simulate.__doc__ = (Diagram.simulate.__doc__ or "") + "\n".join(
     "        " + line for line in _core.simulation_settings().splitlines()[1:])

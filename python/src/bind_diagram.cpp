@@ -31,9 +31,12 @@ std::vector<Override> overrides_from(const py::dict& d) {
 
 // A diagram's plugins are code: loaded only with allow_plugins=True (or when the user loaded
 // them with load_plugin() already).
-LoadOptions load_options(const py::dict& overrides, bool allow_plugins) {
+// `override_syntax`: how messages name an override, as the Python caller passed it.
+LoadOptions load_options(const py::dict& overrides, bool allow_plugins,
+                         const std::string& override_syntax) {
   LoadOptions o;
   o.overrides = overrides_from(overrides);
+  o.override_syntax = override_syntax;
   if (allow_plugins) o.plugins = PluginPolicy::Allow;
   return o;
 }
@@ -184,6 +187,12 @@ void bind_diagram(py::module_& m) {
           py::arg("name"), py::arg("diagram"))
       .def("connect", py::overload_cast<const std::string&, const std::string&>(&Diagram::connect),
            py::arg("src"), py::arg("dst"))
+      .def("remove", &Diagram::remove, py::arg("name"))
+      .def("disconnect", py::overload_cast<const std::string&>(&Diagram::disconnect),
+           py::arg("dst"))
+      .def("disconnect",
+           py::overload_cast<const std::string&, const std::string&>(&Diagram::disconnect),
+           py::arg("src"), py::arg("dst"))
       .def(
           "set_params",
           [](Diagram& d, const std::string& name, py::dict params) {
@@ -197,6 +206,7 @@ void bind_diagram(py::module_& m) {
              for (const auto& e : d.entries()) out.push_back(e.name);
              return out;
            })
+      .def("has_block", &Diagram::has_block, py::arg("name"))
       .def("block_type", [](const Diagram& d, const std::string& n) { return d.entry(n).type; })
       .def("block_params",
            [](const Diagram& d, const std::string& n) { return from_json(d.entry(n).params); })
@@ -256,20 +266,24 @@ void bind_diagram(py::module_& m) {
       py::arg("model"), py::arg("options"));
   m.def(
       "load_file",
-      [](const std::string& path, py::dict overrides, bool allow_plugins) {
-        return file_tuple(load_diagram_file(path, load_options(overrides, allow_plugins)));
+      [](const std::string& path, py::dict overrides, bool allow_plugins,
+         const std::string& override_syntax) {
+        return file_tuple(
+            load_diagram_file(path, load_options(overrides, allow_plugins, override_syntax)));
       },
       py::arg("path"), py::arg("overrides") = py::dict(), py::arg("allow_plugins") = false,
-      "-> (Diagram, options, info)");
+      py::arg("override_syntax") = "overrides={\"%\": ...}", "-> (Diagram, options, info)");
   m.def(
       "load_json",
       [](py::dict doc, const std::string& origin, const std::string& base_dir, py::dict overrides,
-         bool allow_plugins) {
-        return file_tuple(load_diagram_json(to_json(doc), origin, base_dir,
-                                            load_options(overrides, allow_plugins)));
+         bool allow_plugins, const std::string& override_syntax) {
+        return file_tuple(
+            load_diagram_json(to_json(doc), origin, base_dir,
+                              load_options(overrides, allow_plugins, override_syntax)));
       },
       py::arg("doc"), py::arg("origin") = "<dict>", py::arg("base_dir") = ".",
-      py::arg("overrides") = py::dict(), py::arg("allow_plugins") = false);
+      py::arg("overrides") = py::dict(), py::arg("allow_plugins") = false,
+      py::arg("override_syntax") = "overrides={\"%\": ...}");
   m.def("default_options", [] { return from_json(options_json(SimOptions{})); });
   m.def(
       "simulation_settings", [] { return describe_sim_options_text(); },

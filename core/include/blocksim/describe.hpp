@@ -2,6 +2,7 @@
 // Schema of diagram files all come from the block types' parameter tables, so they cannot drift.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,11 @@
 namespace blocksim {
 
 std::string describe_text(const Registry& registry, const std::string& type);  // throws
+// A block of type `t` with default parameters (its ports as documented), or nullptr for a type
+// with required parameters.
+std::shared_ptr<Block> default_instance(const BlockType& t);
+// What values a parameter allows ("> 0", "one of ..."), or "" when any finite number is.
+std::string allowed_text(const ParamSpec& s);
 std::string describe_list(const Registry& registry);
 std::string describe_markdown(const Registry& registry);
 Json diagram_json_schema(const Registry& registry);

@@ -65,6 +65,15 @@ class Diagram {
   void connect(const std::string& from, const std::string& to);
   void connect(const PortRef& from, const PortRef& to);
 
+  // Removes block `name` and every connection into or out of it; the other blocks keep their
+  // order. Throws DiagramError (with a "did you mean" hint) for an unknown name.
+  void remove(const std::string& name);
+  // Removes the connection into input `to` ("block.port") and returns its source's name;
+  // throws DiagramError when nothing drives that input. With `from` too, the connection must be
+  // from -> to.
+  std::string disconnect(const std::string& to);
+  void disconnect(const std::string& from, const std::string& to);
+
   bool has_block(const std::string& name) const { return index_.count(name) != 0; }
   const BlockEntry& entry(const std::string& name) const;  // throws DiagramError
   int entry_index(const std::string& name) const;          // -1 when unknown
@@ -87,6 +96,8 @@ class Diagram {
 
  private:
   const Block& insert(BlockEntry entry);
+  void index_entry(std::size_t i);  // the lookups of entries_[i] (its connections aside)
+  void rebuild_indexes();           // every lookup, after entries or connections were erased
   void check_widths(const Block& src, const PortRef& from, const Block& dst,
                     const PortRef& to) const;
   PortRef parse(const std::string& text, bool output) const;

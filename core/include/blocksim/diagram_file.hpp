@@ -48,6 +48,9 @@ struct LoadOptions {
   std::optional<AlgebraicLoops> algebraic_loops;
   PluginPolicy plugins = PluginPolicy::LoadedOnly;
   LoadLimits limits;
+  // How messages name the override of a target, "%" standing for it: the CLI's "--set %",
+  // Python's 'params={"%": ...}' (whatever the caller passed the overrides as).
+  std::string override_syntax = "--set %";
 };
 
 struct DiagramFile {
