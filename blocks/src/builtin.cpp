@@ -22,6 +22,7 @@
 #include "blocksim/blocks/logical_operator.hpp"
 #include "blocksim/blocks/lookup_1d.hpp"
 #include "blocksim/blocks/lookup_2d.hpp"
+#include "blocksim/blocks/memory.hpp"
 #include "blocksim/blocks/min_max.hpp"
 #include "blocksim/blocks/multiport_switch.hpp"
 #include "blocksim/blocks/mux.hpp"
@@ -112,6 +113,7 @@ void register_builtin_blocks(Registry& r) {
   r.add<Quantizer>();
   r.add<MultiportSwitch>();
   r.add<Backlash>();
+  r.add<Memory>();
   register_simulink_aliases(r);  // after every type: an alias needs its type
 }
 

@@ -400,11 +400,12 @@ TEST(Partials, DerivativeRecorderAndDelays) {
   d.add("TransportDelay", "td", {{"delay", 0.2}, {"width", 2}});
   d.add("ZeroOrderHold", "zoh", {{"sample_time", 0.1}, {"width", 2}});
   d.add("UnitDelay", "ud", {{"sample_time", 0.1}, {"width", 2}});
+  d.add("Memory", "mem", {{"width", 2}});
   d.add("HitCrossing", "hit", {{"level", 0.2}});
   d.add("Demux", "dm", {{"widths", {1.0, 1.0}}});
   d.add("Mux", "mx", {{"widths", {1.0, 1.0}}});
   d.add("Gain", "g", {{"k", -0.5}, {"width", 2}});
-  d.add("Sum", "s", {{"signs", "++++++"}, {"width", 2}});
+  d.add("Sum", "s", {{"signs", "+++++++"}, {"width", 2}});
   d.add("Integrator", "b", {{"x0", {0.0, 0.0}}});
   d.connect("a.y", "dm.u");
   d.connect("dm.y1", "hit.u");
@@ -422,6 +423,8 @@ TEST(Partials, DerivativeRecorderAndDelays) {
   d.connect("a.y", "zoh.u");
   d.connect("a.y", "ud.u");
   d.connect("ud.y", "s.u6");
+  d.connect("a.y", "mem.u");
+  d.connect("mem.y", "s.u7");
   d.connect("s.y", "a.u");
   d.connect("a.y", "der.u");
   d.connect("der.y", "b.u");
