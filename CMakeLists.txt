@@ -21,6 +21,14 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(muparser REQUIRED)
 find_package(CLI11 REQUIRED)
+# HDF5 result files (.h5): the C library, serial (Debian: libhdf5-dev, under hdf5/serial). Only
+# libhdf5 itself is linked: its own dependencies (curl, crypto, szip, ...) come with it.
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(HDF5_C_LIBRARY_hdf5)
+  set(BLOCKSIM_HDF5_LIBRARIES ${HDF5_C_LIBRARY_hdf5})
+else()
+  set(BLOCKSIM_HDF5_LIBRARIES ${HDF5_C_LIBRARIES})
+endif()
 
 # Warnings as errors on our own targets only.
 add_library(blocksim_warnings INTERFACE)

@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 APT_PACKAGES="build-essential cmake git pkg-config libsundials-dev libsuitesparse-dev libeigen3-dev
-  nlohmann-json3-dev
+  nlohmann-json3-dev libhdf5-dev
   libgtest-dev libgmock-dev libbenchmark-dev libmuparser-dev libcli11-dev clang-format graphviz
   python3-dev python3-venv"
 # shellcheck disable=SC2086

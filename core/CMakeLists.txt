@@ -33,6 +33,7 @@ add_library(blocksim SHARED
   src/read_file.cpp
   src/parquet_writer.cpp
   src/result_files.cpp
+  src/hdf5_writer.cpp
   src/snapshot.cpp
 )
 add_library(blocksim::blocksim ALIAS blocksim)
@@ -44,8 +45,14 @@ target_link_libraries(blocksim
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband
           SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu
-          muparser::muparser ${CMAKE_DL_LIBS} blocksim_warnings)
+          muparser::muparser ${BLOCKSIM_HDF5_LIBRARIES} ${CMAKE_DL_LIBS} blocksim_warnings)
 set_target_properties(blocksim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+# HDF5's headers (as system headers: not under our warnings) and the version the files name,
+# for the one file that writes them.
+list(TRANSFORM HDF5_C_INCLUDE_DIRS PREPEND "-isystem" OUTPUT_VARIABLE hdf5_include_options)
+set_source_files_properties(src/hdf5_writer.cpp PROPERTIES
+  COMPILE_OPTIONS "${hdf5_include_options}"
+  COMPILE_DEFINITIONS "BLOCKSIM_VERSION=\"${PROJECT_VERSION}\";${HDF5_C_DEFINITIONS}")
 
 include(GNUInstallDirs)
 add_executable(blocksim_cli cli/main.cpp cli/analysis_commands.cpp)

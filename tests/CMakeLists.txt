@@ -4,6 +4,11 @@ add_executable(blocksim_tests ${BLOCKSIM_TEST_SOURCES})
 target_link_libraries(blocksim_tests PRIVATE blocksim blocksim_blocks blocksim_design blocksim_ensemble GTest::gtest_main blocksim_warnings)
 target_compile_definitions(blocksim_tests PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(blocksim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+# The HDF5 result test reads the files back with the C API (headers for that file only).
+target_link_libraries(blocksim_tests PRIVATE ${BLOCKSIM_HDF5_LIBRARIES})
+list(TRANSFORM HDF5_C_INCLUDE_DIRS PREPEND "-isystem" OUTPUT_VARIABLE hdf5_include_options)
+set_source_files_properties(core/hdf5_result_test.cpp PROPERTIES
+  COMPILE_OPTIONS "${hdf5_include_options}" COMPILE_DEFINITIONS "${HDF5_C_DEFINITIONS}")
 include(GoogleTest)
 # Every test has a time limit, so that a hang fails the suite instead of stalling CI.
 gtest_discover_tests(blocksim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)

@@ -1,6 +1,6 @@
 // The blocksim command-line tool.
 //   blocksim run FILE [--set NAME=VALUE]... [--sim SETTING=VALUE]... [--SETTING VALUE]...
-//                     [--dt S] [--out results.csv|.json|.parquet|.npz] [--log SIG]...
+//                     [--dt S] [--out results.csv|.json|.parquet|.npz|.h5] [--log SIG]...
 //                     [--allow-plugins]
 //                     [--save-state STATE.json] [--initial-state STATE.json] [--x0 BLOCK=V]...
 //   blocksim validate FILE...
@@ -181,7 +181,7 @@ int main(int argc, char** argv) {
   double dt = 0;
   run_cmd->add_option("--dt", dt, "the output step (--output-step) [s]");
   run_cmd->add_option("--out", run_args.out,
-                      "write results: .csv, .json, .parquet or .npz (by extension)");
+                      "write results: .csv, .json, .parquet, .npz or .h5/.hdf5 (by extension)");
   run_cmd->add_option("--log", log, "signals to log (\"block.port\" or \"block\")");
   run_cmd->add_flag("-q,--quiet", run_args.quiet, "no progress or summary");
   run_cmd->add_flag("--allow-plugins", run_args.allow_plugins,

@@ -1,6 +1,6 @@
-// Result files by extension: CSV and JSON (result.cpp), Parquet (the table writer) and NumPy's
-// .npz, written without dependencies: binary formats for long runs (a 20-million-sample run is
-// a 500 MB CSV, a 160 MB .npz per signal).
+// Result files by extension: CSV and JSON (result.cpp), Parquet (the table writer), HDF5
+// (hdf5_writer.cpp) and NumPy's .npz, written here without dependencies: binary formats for
+// long runs (a 20-million-sample run is a 500 MB CSV, a 160 MB .npz per signal).
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -141,10 +141,11 @@ void check_result_path(const std::string& path) {
                 "give a file name in it, e.g. " +
                     (path.empty() || path.back() == '/' ? path : path + "/") + "results.csv");
   const std::string ext = extension(path);
-  if (ext != ".csv" && ext != ".json" && ext != ".parquet" && ext != ".npz")
+  if (ext != ".csv" && ext != ".json" && ext != ".parquet" && ext != ".npz" && ext != ".h5" &&
+      ext != ".hdf5")
     throw ParamError("out", "unknown results format \"" + (ext.empty() ? path : ext) + "\"",
-                     "the extension chooses it: .csv, .json, .parquet (binary, columns) or .npz "
-                     "(NumPy arrays)");
+                     "the extension chooses it: .csv, .json, .parquet (binary, columns), .npz "
+                     "(NumPy arrays) or .h5/.hdf5 (HDF5 datasets)");
 }
 
 void Result::write(const std::string& path) const {
@@ -152,6 +153,7 @@ void Result::write(const std::string& path) const {
   const std::string ext = extension(path);
   if (ext == ".parquet") return write_parquet(path);
   if (ext == ".npz") return write_npz(path);
+  if (ext == ".h5" || ext == ".hdf5") return write_hdf5(path);
   if (ext == ".csv") return write_csv(path);
   std::ofstream f(path);
   if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");

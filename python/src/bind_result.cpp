@@ -109,7 +109,11 @@ void bind_result(py::module_& m) {
           "the names of the logged signals, as for a dict")
       .def_property_readonly("signals", &signal_names, "names of the logged signals")
       .def("write_csv", py::overload_cast<const std::string&>(&Result::write_csv, py::const_))
-      .def("write", &Result::write, "write .csv or .json by extension")
+      .def("write", &Result::write,
+           "write by extension: .csv, .json, .parquet, .npz or .h5/.hdf5 (HDF5, not compressed)")
+      .def("write_hdf5", &Result::write_hdf5, py::arg("path"), py::arg("gzip_level") = 0,
+           "write HDF5 datasets t and one per signal, gzip-compressed at gzip_level (1 to 9; "
+           "0: not compressed)")
       .def("__repr__", [](const Result& r) {
         std::string s = "<blocksim.Result " + std::to_string(r.t.size()) + " samples";
         if (!r.t.empty())

@@ -53,6 +53,42 @@ def test_results_by_extension(cli, tmp_path):
     assert np.array_equal(table.column("motor.y").to_numpy(), csv["motory"])
 
 
+def test_hdf5_results_match_the_csv(cli, tmp_path):
+    h5py = pytest.importorskip("h5py")
+    csv_path, h5_path = tmp_path / "r.csv", tmp_path / "r.h5"
+    for p in (csv_path, h5_path):
+        assert run(cli, "run", E1, "-q", "--t-end", "0.3", "--out", str(p)).returncode == 0
+    csv = np.genfromtxt(csv_path, delimiter=",", names=True)
+    with h5py.File(h5_path, "r") as f:
+        assert set(f) == {"t", "ref.y", "pid.u", "motor.y", "motor.dy"}
+        assert f.attrs["created_by"].startswith("blocksim 0.") and f.attrs["ok"] == 1
+        assert f["t"].dtype == np.float64 and f["motor.y"].shape == (len(csv),)
+        for name, column in (("t", "t"), ("ref.y", "refy"), ("pid.u", "pidu"),
+                             ("motor.y", "motory"), ("motor.dy", "motordy")):
+            np.testing.assert_allclose(f[name][()], csv[column], rtol=1e-15, atol=0)
+
+
+def test_python_result_writes_hdf5_by_extension(tmp_path):
+    h5py = pytest.importorskip("h5py")
+    import blocksim
+    d = blocksim.Diagram()
+    d.add("Clock", "clk")
+    d.add("Mux", "m", widths=[1, 1])
+    d.add("Memory", "mem", width=2, initial=-1.0)
+    d.connect("clk.y", "m.u1")
+    d.connect("clk.y", "m.u2")
+    d.connect("m.y", "mem.u")
+    r = d.simulate(t_end=1.0, output_step=0.25)
+    r.write(str(tmp_path / "r.hdf5"))
+    with h5py.File(tmp_path / "r.hdf5", "r") as f:
+        assert f["mem.y"].shape == (5, 2)
+        assert np.array_equal(f["mem.y"][()], r["mem.y"]) and np.array_equal(f["t"][()], r.t)
+    r.write_hdf5(str(tmp_path / "z.h5"), gzip_level=4)
+    with h5py.File(tmp_path / "z.h5", "r") as f:
+        assert f["mem.y"].compression == "gzip" and f["mem.y"].compression_opts == 4
+        assert np.array_equal(f["mem.y"][()], r["mem.y"])
+
+
 def test_bad_outputs_are_refused_before_the_run(cli, tmp_path):
     r = run(cli, "run", E1, "--out", str(tmp_path / "r.xyz"))
     assert r.returncode == 2 and 'unknown results format ".xyz"' in r.stderr

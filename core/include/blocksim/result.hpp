@@ -84,13 +84,17 @@ class Result {
   void write_npz(const std::string& path) const;
   // Parquet: columns "t", then each signal element ("name" or "name[k]").
   void write_parquet(const std::string& path) const;
-  // By extension: .csv, .json, .parquet or .npz (check_result_path); throws Error when the file
-  // cannot be written.
+  // HDF5: the .npz's arrays as float64 datasets "t" and one per signal (times, or times x
+  // width), chunked, shuffled and gzip-compressed at gzip_level (0: not compressed, 1 to 9);
+  // root attributes created_by, ok and (for a failed run) error. hdf5_writer.cpp.
+  void write_hdf5(const std::string& path, int gzip_level = 0) const;
+  // By extension: .csv, .json, .parquet, .npz or .h5/.hdf5 (check_result_path); throws Error
+  // when the file cannot be written.
   void write(const std::string& path) const;
 };
 
 // Throws unless `path` can name a results file: ParamError for an extension other than .csv,
-// .json, .parquet and .npz, Error for a folder. Front ends call it before a run.
+// .json, .parquet, .npz, .h5 and .hdf5, Error for a folder. Front ends call it before a run.
 void check_result_path(const std::string& path);
 
 }  // namespace blocksim
