@@ -15,6 +15,7 @@ option(BLOCKSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(BLOCKSIM_BUILD_PYTHON "Build the Python module blocksim._core (set by pip install .)" OFF)
 option(BLOCKSIM_FUZZ "Build the libFuzzer targets (tests/fuzz/; clang only, ASan+UBSan)" OFF)
 option(BLOCKSIM_BUILD_EXAMPLES "Build the C++ examples (examples/)" ON)
+option(BLOCKSIM_WITH_HDF5 "HDF5 result files (.h5) through libhdf5 (off in wheels)" ON)
 
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
              sunmatrixband sunlinsolband sunmatrixsparse sunlinsolklu)
@@ -29,6 +30,18 @@ else()
   find_package(CLI11 REQUIRED)
 endif()
 set(BLOCKSIM_WITH_CLI ${CLI11_FOUND})
+# HDF5 result files (.h5): the C library, serial (Debian: libhdf5-dev, under hdf5/serial). Only
+# libhdf5 itself is linked: its own dependencies (curl, crypto, szip, ...) come with it. That is
+# why wheels go without (pyproject.toml): auditwheel would copy about 30 libraries, OpenSSL and
+# libcurl among them, into the wheel; the Python package writes .h5 through h5py instead.
+if(BLOCKSIM_WITH_HDF5)
+  find_package(HDF5 REQUIRED COMPONENTS C)
+  if(HDF5_C_LIBRARY_hdf5)
+    set(BLOCKSIM_HDF5_LIBRARIES ${HDF5_C_LIBRARY_hdf5})
+  else()
+    set(BLOCKSIM_HDF5_LIBRARIES ${HDF5_C_LIBRARIES})
+  endif()
+endif()
 
 # Warnings as errors on our own targets only.
 add_library(blocksim_warnings INTERFACE)

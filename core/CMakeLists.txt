@@ -46,6 +46,18 @@ target_link_libraries(blocksim
           SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu
           muparser::muparser ${CMAKE_DL_LIBS} blocksim_warnings)
 set_target_properties(blocksim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+if(BLOCKSIM_WITH_HDF5)
+  target_sources(blocksim PRIVATE src/hdf5_writer.cpp)
+  target_link_libraries(blocksim PRIVATE ${BLOCKSIM_HDF5_LIBRARIES})
+  # HDF5's headers (as system headers: not under our warnings) and the version the files name,
+  # for the one file that writes them.
+  list(TRANSFORM HDF5_C_INCLUDE_DIRS PREPEND "-isystem" OUTPUT_VARIABLE hdf5_include_options)
+  set_source_files_properties(src/hdf5_writer.cpp PROPERTIES
+    COMPILE_OPTIONS "${hdf5_include_options}"
+    COMPILE_DEFINITIONS "BLOCKSIM_VERSION=\"${PROJECT_VERSION}\";${HDF5_C_DEFINITIONS}")
+else()
+  target_sources(blocksim PRIVATE src/hdf5_absent.cpp)
+endif()
 
 include(GNUInstallDirs)
 if(BLOCKSIM_WITH_CLI)

@@ -259,7 +259,8 @@ DiagramError loop_error(const std::string& cycle) {
   return DiagramError(
       "algebraic loop: " + cycle,
       "break the loop with a block whose output does not feed through "
-      "(Integrator, TransferFunction with more poles than zeros, UnitDelay, TransportDelay)");
+      "(Integrator, TransferFunction with more poles than zeros, UnitDelay, Memory, "
+      "TransportDelay)");
 }
 
 // The evaluation order of one loop's nodes (a strongly connected component), choosing its tears

@@ -119,7 +119,7 @@ void ModelEval::loop_not_converged(int loop) const {
                         " Newton iterations)",
                     "the loop may have no solution here: give its signals a better initial "
                     "guess, or break it with a block that does not feed through (UnitDelay, "
-                    "TransportDelay, a TransferFunction with more poles than zeros)",
+                    "Memory, TransportDelay, a TransferFunction with more poles than zeros)",
                     frame.t);
 }
 

@@ -12,6 +12,8 @@
 
 The engine is the same C++ library as the `blocksim` command; this package is a thin layer.
 """
+__version__ = "0.1.0"  # before the imports: results.py names it in the files it writes
+
 from . import _core
 from ._core import (Block, Context, DiagramError, Error, Interrupted, Model, ParamError,
                     Result, Snapshot, SolverError, block_params, block_types, json_schema,
@@ -20,13 +22,12 @@ from . import blocks  # blocksim.blocks.PID: help() and completion per block typ
 from .block_docs import BlockDescription, describe
 from .diagram import Diagram, load
 from .handles import BlockPorts, BlockRef, PortRef
-from . import results as _results  # adds Result.plot / to_pandas / _repr_html_
+from . import results as _results  # adds Result.plot / to_pandas / _repr_html_ / .h5 writing
 
 __all__ = ["Block", "BlockDescription", "BlockPorts", "BlockRef", "Context", "Diagram",
            "DiagramError", "Error", "Interrupted", "Model", "ParamError", "PortRef", "Result",
            "Snapshot", "SolverError", "block_params", "block_types", "blocks", "describe",
            "json_schema", "load", "load_plugin"]
-__version__ = "0.1.0"
 
 # Control-design tools (docs/design-tools.md).
 from .design import (deovershoot, design_delay_robust_smc, design_smc,  # noqa: E402

@@ -1,9 +1,15 @@
 """Conveniences on Result: plotting, pandas, notebook display."""
 from __future__ import annotations
 
+import os
 from typing import Iterable
 
+import numpy as np
+
+from . import __version__, _core
 from ._core import Result
+
+_engine_write, _engine_write_hdf5 = Result.write, Result.write_hdf5
 
 
 def _plot(self: Result, signals: Iterable[str] | None = None, ax=None, **kwargs):
@@ -58,6 +64,43 @@ def _repr_html_(self: Result) -> str:
             f"{rows}</table>")
 
 
+def _write_hdf5(self: Result, path, gzip_level: int = 0) -> None:
+    """HDF5 datasets "t" and one per signal ((n,) or (n, width); "sub/b.y" inside group "sub"),
+    shuffled and gzip-compressed at gzip_level (1 to 9; 0: not), root attributes created_by, ok
+    and, for a failed run, error (docs/diagram-format.md). Through the engine where it was built
+    with HDF5, otherwise (wheels) through h5py, in the same layout."""
+    path = os.fspath(path)
+    if _core.has_hdf5:
+        return _engine_write_hdf5(self, path, gzip_level)
+    if not 0 <= gzip_level <= 9:
+        raise _core.ParamError(f"gzip_level: must be 0 (no compression) to 9, got {gzip_level}")
+    try:
+        import h5py
+    except ImportError as e:
+        raise ImportError("this blocksim writes .h5 through h5py: pip install h5py "
+                          "(or write .npz / .parquet)") from e
+    compress = {"compression": "gzip", "compression_opts": gzip_level, "shuffle": True}
+    with h5py.File(path, "w") as f:
+        for name in ["t", *self.keys()]:
+            data = self.t if name == "t" else self[name]
+            f.create_dataset(name, data=data, chunks=True if len(data) else None,
+                             **(compress if gzip_level and len(data) else {}))
+        f.attrs["created_by"] = "blocksim " + __version__
+        f.attrs["ok"] = np.int32(1 if self.ok else 0)
+        if not self.ok:
+            f.attrs["error"] = self.error
+
+
+def _write(self: Result, path) -> None:
+    """Write by extension: .csv, .json, .parquet, .npz or .h5/.hdf5 (HDF5, not compressed)."""
+    path = os.fspath(path)
+    if os.path.splitext(path)[1] in (".h5", ".hdf5") and not _core.has_hdf5:
+        return _write_hdf5(self, path)
+    return _engine_write(self, path)
+
+
+Result.write = _write
+Result.write_hdf5 = _write_hdf5
 Result.plot = _plot
 Result.to_pandas = _to_pandas
 Result._repr_html_ = _repr_html_

@@ -152,8 +152,8 @@ TEST(Linearize, AnOpenedLoopGivesTheLoopTransfer) {
   // The plant alone, from the opened point to the shaft.
   const LinearModel plant_only = linearize(Model(d), {"pid.u"}, {"motor.y"}, options(), how);
   for (double w : {0.5, 50.0, 188.3, 3e3}) {
-    const cd s(0.0, w), L = (kp + ki / s) * plant(s);
-    EXPECT_LT(std::abs(frequency_response(loop, s) + L), 1e-8 * std::abs(L)) << w;
+    const cd s(0.0, w), cp = (kp + ki / s) * plant(s);
+    EXPECT_LT(std::abs(frequency_response(loop, s) + cp), 1e-8 * std::abs(cp)) << w;
     EXPECT_LT(std::abs(frequency_response(plant_only, s) - plant(s)), 1e-8 * std::abs(plant(s)));
   }
 }
