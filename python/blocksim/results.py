@@ -94,7 +94,7 @@ def _write_hdf5(self: Result, path, gzip_level: int = 0) -> None:
 def _write(self: Result, path) -> None:
     """Write by extension: .csv, .json, .parquet, .npz or .h5/.hdf5 (HDF5, not compressed)."""
     path = os.fspath(path)
-    if os.path.splitext(path)[1] in (".h5", ".hdf5") and not _core.has_hdf5:
+    if os.path.splitext(path)[1].lower() in (".h5", ".hdf5") and not _core.has_hdf5:
         return _write_hdf5(self, path)
     return _engine_write(self, path)
 
