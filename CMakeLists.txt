@@ -50,14 +50,15 @@ if(BLOCKSIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# Fuzzing: everything instrumented for libFuzzer's coverage and the sanitizers, -O1 -g whatever
-# the build type; only fuzz targets link libFuzzer itself (tests/fuzz/CMakeLists.txt). UBSan
-# findings abort, so that the fuzzer stops on them.
+# Fuzzing: everything instrumented for libFuzzer's coverage and the sanitizers, -O1 whatever the
+# build type, with line tables only (the sanitizers' reports name file and line; full debug
+# information would double the compile time); only fuzz targets link libFuzzer itself
+# (tests/fuzz/CMakeLists.txt). UBSan findings abort, so that the fuzzer stops on them.
 if(BLOCKSIM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "BLOCKSIM_FUZZ needs clang: CC=clang CXX=clang++ cmake ...")
   endif()
-  add_compile_options(-O1 -g -fsanitize=fuzzer-no-link,address,undefined
+  add_compile_options(-O1 -gline-tables-only -fsanitize=fuzzer-no-link,address,undefined
                       -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes what parses input with libFuzzer for a bounded time: the diagram loader
 # (tests/fuzz/loader_fuzz.cpp) and the snapshot reader (tests/fuzz/snapshot_fuzz.cpp). Builds
-# build-fuzz/ with clang (ASan + UBSan + libFuzzer, -O1 -g, library and targets only), or uses
+# build-fuzz/ with clang (ASan + UBSan + libFuzzer, -O1, line tables; library and targets only), or uses
 # the clang build folder FUZZ_BUILD_DIR configured with -DBLOCKSIM_FUZZ=ON (test.sh's sanitizer
 # build, which also holds the C++ tests, so that the engine is compiled once for both), replays
 # tests/fuzz/regressions/, then fuzzes the loader from a seed corpus of every diagram in

@@ -11,17 +11,29 @@ APT_PACKAGES="build-essential cmake ninja-build ccache git pkg-config
 # shellcheck disable=SC2086
 bash .ci/apt-install.sh $APT_PACKAGES
 
-echo "== Python virtual environment (.venv)"
-if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
-stamp=.venv/.requirements-installed
-if [ ! -f "$stamp" ] || ! cmp -s python/requirements-dev.txt "$stamp"; then
-  .venv/bin/python -m pip install -q --upgrade pip
-  .venv/bin/python -m pip install -q -r python/requirements-dev.txt
-  cp python/requirements-dev.txt "$stamp"
-fi
+# The virtual environment is installed (mostly downloads) while blocksim builds.
+echo "== Python virtual environment (.venv), in the background"
+venv_log=$(mktemp)
+(
+  set -e
+  if [ ! -x .venv/bin/python ]; then python3 -m venv .venv; fi
+  stamp=.venv/.requirements-installed
+  if [ ! -f "$stamp" ] || ! cmp -s python/requirements-dev.txt "$stamp"; then
+    .venv/bin/python -m pip install -q --upgrade pip
+    .venv/bin/python -m pip install -q -r python/requirements-dev.txt
+    cp python/requirements-dev.txt "$stamp"
+  fi
+) > "$venv_log" 2>&1 &
+venv_pid=$!
 
 source .ci/build-env.sh
 echo "== building blocksim (build/)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build-configure.log 2>&1 || { cat build-configure.log; exit 1; }
 rm -f build-configure.log
 cmake --build build -j"$(nproc)"
+if ! wait "$venv_pid"; then
+  cat "$venv_log"
+  echo "setup: installing the Python virtual environment failed"
+  exit 1
+fi
+rm -f "$venv_log"

@@ -39,7 +39,8 @@ if command -v ccache > /dev/null; then ccache --zero-stats > /dev/null; fi
 if command -v ccache > /dev/null; then ccache --show-stats | grep -Ei "hits|misses" || true; fi
 # SUNDIALS, KLU and muParser copied into the wheel (blocksim.libs/), with the manylinux tag this
 # glibc allows.
-.venv/bin/auditwheel repair -w "$wheels" "$wheels"/built/blocksim-*.whl 2>&1 | tail -n 1
+PATH="$PWD/.venv/bin:$PATH" .venv/bin/auditwheel repair -w "$wheels" "$wheels"/built/blocksim-*.whl \
+  2>&1 | tail -n 1  # (patchelf, from the venv, on PATH)
 .venv/bin/python -m pip install -q --force-reinstall --no-deps "$wheels"/blocksim-*.whl
 # --timeout: a hang inside one test (even in-process, in C++) fails that test, not the whole run.
 MPLBACKEND=Agg .venv/bin/python -m pytest -q --timeout=600 tests/python
@@ -58,8 +59,8 @@ phase "benchmarks (informational, never an assertion)"
 ./build/benchmarks/bench_dc_motor 21
 .venv/bin/python benchmarks/python_overhead.py 21
 ./build/benchmarks/bench_custom_block 51
-./build/benchmarks/bench_ensemble 5
+./build/benchmarks/bench_ensemble 3
 ./build/benchmarks/bench_lag_chain 3
 ./build/benchmarks/bench_loops 3
-.venv/bin/python benchmarks/ensemble_dask.py 10000
+.venv/bin/python benchmarks/ensemble_dask.py 4000
 phase "done"

@@ -14,6 +14,14 @@ if(BLOCKSIM_WITH_HDF5)
   set_source_files_properties(core/hdf5_result_test.cpp PROPERTIES
     COMPILE_OPTIONS "${hdf5_include_options}" COMPILE_DEFINITIONS "${HDF5_C_DEFINITIONS}")
 endif()
+# The headers nearly every test file includes (GoogleTest, the engine's API with Eigen and
+# nlohmann-json), compiled once instead of in each of ~100 files: the bulk of CI's compile time.
+target_precompile_headers(blocksim_tests PRIVATE <gtest/gtest.h> <cmath> <string> <vector>
+                          <blocksim/simulator.hpp> <blocksim/diagram.hpp>
+                          <blocksim/diagram_file.hpp> <blocksim/errors.hpp>)
+if(BLOCKSIM_WITH_HDF5)  # compiled with HDF5's definitions, which the header was not
+  set_source_files_properties(core/hdf5_result_test.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 include(GoogleTest)
 # Every test has a time limit, so that a hang fails the suite instead of stalling CI.
 gtest_discover_tests(blocksim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
