@@ -80,7 +80,12 @@ def _write_hdf5(self: Result, path, gzip_level: int = 0) -> None:
         raise ImportError("this blocksim writes .h5 through h5py: pip install h5py "
                           "(or write .npz / .parquet)") from e
     compress = {"compression": "gzip", "compression_opts": gzip_level, "shuffle": True}
-    with h5py.File(path, "w") as f:
+    try:
+        f = h5py.File(path, "w")
+    except OSError as e:  # a folder, a missing folder, no permission: located, as the engine's
+        raise _core.Error(f"{path}: cannot create the file ({e.strerror or e}). Hint: check "
+                          "that the folder exists and is writable") from None
+    with f:
         for name in ["t", *self.keys()]:
             data = self.t if name == "t" else self[name]
             f.create_dataset(name, data=data, chunks=True if len(data) else None,

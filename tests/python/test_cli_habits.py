@@ -102,6 +102,12 @@ def test_python_writes_the_engines_hdf5_layout(cli, tmp_path):
         assert dict(a.attrs) == dict(b.attrs)
         for k in a:
             assert a[k].dtype == b[k].dtype and np.array_equal(a[k][()], b[k][()]), k
+    r = blocksim.load(E1).simulate(0.01)
+    r.write(tmp_path / "upper.H5")  # the extension in any case, as the engine takes it
+    with h5py.File(tmp_path / "upper.H5", "r") as f:
+        assert np.array_equal(f["motor.y"][()], r["motor.y"])
+    with pytest.raises(blocksim.Error, match="cannot create the file"):
+        r.write(tmp_path / "no-such-folder" / "r.h5")
 
 
 def test_bad_outputs_are_refused_before_the_run(cli, tmp_path):
