@@ -4,7 +4,7 @@ namespace blocksim {
 
 const ParamTable<Abs::Params>& Abs::param_table() {
   static const auto t =
-      ParamTable<Params>().integer("width", &Params::width, "", "signal width", check::at_least(1));
+      ParamTable<Params>().integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

@@ -14,7 +14,7 @@ const ParamTable<Backlash::Params>& Backlash::param_table() {
           .number("sample_time", &P::sample_time, "s", "sampling period", check::positive())
           .required()
           .number("offset", &P::offset, "s", "time of the first hit", check::nonnegative())
-          .integer("width", &P::width, "", "signal width", check::at_least(1));
+          .integer("width", &P::width, "", "signal width", check::width());
   return t;
 }
 

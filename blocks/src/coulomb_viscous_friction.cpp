@@ -9,7 +9,7 @@ const ParamTable<CoulombViscousFriction::Params>& CoulombViscousFriction::param_
                   check::nonnegative())
           .number("viscous", &Params::viscous, "", "viscous friction coefficient (slope)",
                   check::nonnegative())
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

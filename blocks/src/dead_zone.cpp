@@ -22,7 +22,7 @@ const ParamTable<DeadZone::Params>& DeadZone::param_table() {
       ParamTable<Params>()
           .number("start", &Params::start, "", "lower edge of the dead zone")
           .number("end", &Params::end, "", "upper edge of the dead zone (>= start)")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

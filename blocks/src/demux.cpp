@@ -7,9 +7,8 @@
 namespace blocksim {
 
 const ParamTable<Demux::Params>& Demux::param_table() {
-  static const auto t = ParamTable<Params>().vector("widths", &Params::widths, "",
-                                                    "width of each output, in port order",
-                                                    check::range(1, support::kMaxWidth));
+  static const auto t = ParamTable<Params>().vector(
+      "widths", &Params::widths, "", "width of each output, in port order", check::width());
   return t;
 }
 

@@ -11,7 +11,7 @@ const ParamTable<Derivative::Params>& Derivative::param_table() {
   static const auto t =
       ParamTable<Params>()
           .number("tau", &Params::tau, "s", "filter time constant", check::positive())
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 
@@ -19,7 +19,7 @@ Derivative::Derivative(const Params& p) : inv_tau_(1.0 / p.tau), width_(p.width)
   declare_no_time_events();
   if (!(p.tau > 0) || !std::isfinite(p.tau))
     throw ParamError("tau", "must be > 0, got " + format_number(p.tau));
-  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
+  check_port_width(width_);
   add_input("u", width_);
   add_output("y", width_);
   add_states(std::vector<double>(width_, 0.0));

@@ -21,7 +21,7 @@ const ParamTable<DiscreteIntegrator::Params>& DiscreteIntegrator::param_table() 
                   check::extended())
           .number("upper", &Params::upper, "", "upper limit of the state (inf: none)",
                   check::extended())
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

@@ -6,8 +6,7 @@ const ParamTable<Gain::Params>& Gain::param_table() {
   static const auto t =
       ParamTable<Params>()
           .matrix("k", &Params::k, "", "gain: a number, or a matrix (array of rows)")
-          .integer("width", &Params::width, "", "signal width for a scalar gain",
-                   check::at_least(1));
+          .integer("width", &Params::width, "", "signal width for a scalar gain", check::width());
   return t;
 }
 

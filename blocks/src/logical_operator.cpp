@@ -7,18 +7,17 @@
 namespace blocksim {
 
 const ParamTable<LogicalOperator::Params>& LogicalOperator::param_table() {
-  static const auto t =
-      ParamTable<Params>()
-          .choice("operator", &Params::op, "the logical operator",
-                  {{"AND", Op::And},
-                   {"OR", Op::Or},
-                   {"NAND", Op::Nand},
-                   {"NOR", Op::Nor},
-                   {"XOR", Op::Xor},
-                   {"NOT", Op::Not}})
-          .integer("inputs", &Params::inputs, "", "number of inputs (1 for NOT)",
-                   check::range(1, 64))
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+  static const auto t = ParamTable<Params>()
+                            .choice("operator", &Params::op, "the logical operator",
+                                    {{"AND", Op::And},
+                                     {"OR", Op::Or},
+                                     {"NAND", Op::Nand},
+                                     {"NOR", Op::Nor},
+                                     {"XOR", Op::Xor},
+                                     {"NOT", Op::Not}})
+                            .integer("inputs", &Params::inputs, "", "number of inputs (1 for NOT)",
+                                     check::range(1, 64))
+                            .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

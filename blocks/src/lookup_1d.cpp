@@ -52,7 +52,7 @@ const ParamTable<Lookup1D::Params>& Lookup1D::param_table() {
                   "outside the breakpoints: clip (hold the end value) or linear (end segment's "
                   "line; cubic: the end tangent)",
                   check::one_of({"clip", "linear"}))
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

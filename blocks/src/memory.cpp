@@ -37,7 +37,7 @@ const ParamTable<Memory::Params>& Memory::param_table() {
   static const auto t =
       ParamTable<Params>()
           .number("initial", &Params::initial, "", "the output at the start (before any step)")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

@@ -13,7 +13,7 @@ const ParamTable<MinMax::Params>& MinMax::param_table() {
           .string("function", &Params::function, "min or max", check::one_of({"min", "max"}))
           .integer("inputs", &Params::inputs, "", "number of inputs (1: over the elements of u)",
                    check::range(1, 64))
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

@@ -12,7 +12,7 @@ const ParamTable<MultiportSwitch::Params>& MultiportSwitch::param_table() {
   static const auto t =
       ParamTable<Params>()
           .integer("inputs", &Params::inputs, "", "number of data inputs", check::range(1, 64))
-          .integer("width", &Params::width, "", "data signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "data signal width", check::width());
   return t;
 }
 

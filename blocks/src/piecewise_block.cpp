@@ -14,7 +14,7 @@ PiecewiseBlock::PiecewiseBlock(int width, const Switching& s)
               s.hi_name != nullptr && std::isfinite(s.hi)},
       initial_mode_(s.initial_mode),
       per_(points_.crossings()) {
-  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
+  check_port_width(width_);
   add_input("u", width_);
   add_output("y", width_);
   add_discrete_states(std::vector<double>(width_, initial_mode_));

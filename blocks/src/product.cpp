@@ -6,7 +6,7 @@ const ParamTable<Product::Params>& Product::param_table() {
   static const auto t =
       ParamTable<Params>()
           .string("ops", &Params::ops, "one '*' (multiply) or '/' (divide) per input")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 
@@ -21,7 +21,7 @@ Product::Product(const Params& p) : width_(p.width) {
   }
   if (divide_.empty()) throw ParamError("ops", "needs at least one '*' or '/'");
   if (divide_.size() > 64) throw ParamError("ops", "at most 64 inputs");
-  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
+  check_port_width(width_);
   for (std::size_t i = 0; i < divide_.size(); ++i) add_input("u" + std::to_string(i + 1), width_);
   add_output("y", width_);
   for (std::size_t i = 0; i < divide_.size(); ++i)

@@ -27,7 +27,7 @@ const ParamTable<Quantizer::Params>& Quantizer::param_table() {
   static const auto t =
       ParamTable<Params>()
           .number("interval", &Params::interval, "", "quantization interval q", check::positive())
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

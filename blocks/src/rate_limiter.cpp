@@ -15,7 +15,7 @@ const ParamTable<RateLimiter::Params>& RateLimiter::param_table() {
           .required()
           .number("offset", &P::offset, "s", "time of the first hit", check::nonnegative())
           .number("initial", &P::initial, "", "y[-1], and the output before the first hit")
-          .integer("width", &P::width, "", "signal width", check::at_least(1));
+          .integer("width", &P::width, "", "signal width", check::width());
   return t;
 }
 

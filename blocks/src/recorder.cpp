@@ -6,13 +6,13 @@ namespace blocksim {
 
 const ParamTable<Recorder::Params>& Recorder::param_table() {
   static const auto t =
-      ParamTable<Params>().integer("width", &Params::width, "", "signal width", check::at_least(1));
+      ParamTable<Params>().integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 
 Recorder::Recorder(const Params& p) : width_(p.width) {
   declare_no_time_events();
-  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
+  check_port_width(width_);
   add_input("u", width_);
   add_output("y", width_);
   declare_diagonal(Of::output(0), Wrt::input(0), width_);

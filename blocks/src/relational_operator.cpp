@@ -3,16 +3,15 @@
 namespace blocksim {
 
 const ParamTable<RelationalOperator::Params>& RelationalOperator::param_table() {
-  static const auto t =
-      ParamTable<Params>()
-          .choice("operator", &Params::op, "the relation of u1 to u2",
-                  {{"==", Op::Equal},
-                   {"~=", Op::NotEqual},
-                   {"<", Op::Less},
-                   {"<=", Op::LessEqual},
-                   {">", Op::Greater},
-                   {">=", Op::GreaterEqual}})
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+  static const auto t = ParamTable<Params>()
+                            .choice("operator", &Params::op, "the relation of u1 to u2",
+                                    {{"==", Op::Equal},
+                                     {"~=", Op::NotEqual},
+                                     {"<", Op::Less},
+                                     {"<=", Op::LessEqual},
+                                     {">", Op::Greater},
+                                     {">=", Op::GreaterEqual}})
+                            .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

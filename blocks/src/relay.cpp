@@ -17,7 +17,7 @@ const ParamTable<Relay::Params>& Relay::param_table() {
           .number("off_value", &Params::off_value, "", "output while off")
           .boolean("initial_on", &Params::initial_on,
                    "state at the start when off_point < u < on_point")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

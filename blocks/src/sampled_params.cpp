@@ -9,7 +9,7 @@ ParamTable<SampledParams> sampled_param_table(const char* initial_doc) {
       .required()
       .number("offset", &P::offset, "s", "time of the first hit", check::nonnegative())
       .number("initial", &P::initial, "", initial_doc)
-      .integer("width", &P::width, "", "signal width", check::at_least(1));
+      .integer("width", &P::width, "", "signal width", check::width());
 }
 
 }  // namespace blocksim

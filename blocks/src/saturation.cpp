@@ -21,7 +21,7 @@ const ParamTable<Saturation::Params>& Saturation::param_table() {
       ParamTable<Params>()
           .number("lower", &Params::lower, "", "lower limit (-inf: none)", check::extended())
           .number("upper", &Params::upper, "", "upper limit (inf: none)", check::extended())
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

@@ -9,7 +9,7 @@ namespace blocksim {
 
 SignModeBlock::SignModeBlock(int width, const Difference& d, const char* up, const char* down)
     : width_(width), d_(d), points_{0.0, 0.0, switching::Ties::Middle} {
-  if (width_ < 1) throw ParamError("width", "must be >= 1, got " + std::to_string(width_));
+  check_port_width(width_);
   add_discrete_states(std::vector<double>(width_, 0.0));
   for (int k = 0; k < width_; ++k) {
     add_zero_crossing(switching::element_name(up, k, width_));

@@ -6,7 +6,7 @@ const ParamTable<Sum::Params>& Sum::param_table() {
   static const auto t =
       ParamTable<Params>()
           .string("signs", &Params::signs, "one '+' or '-' per input, '|' as spacer")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

@@ -12,11 +12,12 @@
 
 #include "blocksim/block.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/limits.hpp"
 
 namespace blocksim::support {
 
-// Port widths given as a vector parameter (Mux, Demux): whole numbers in [1, kMaxWidth].
-inline constexpr double kMaxWidth = 1e6;
+// Port widths given as a vector parameter (Mux, Demux): whole numbers in [1, kMaxPortWidth],
+// kMaxPortWidth in total.
 inline std::vector<int> parse_widths(const std::vector<double>& widths) {
   if (widths.empty()) throw ParamError("widths", "must have at least one element");
   if (widths.size() > 1024) throw ParamError("widths", "at most 1024 ports");
@@ -24,14 +25,14 @@ inline std::vector<int> parse_widths(const std::vector<double>& widths) {
   double sum = 0;
   for (std::size_t i = 0; i < widths.size(); ++i) {
     const double w = widths[i];
-    if (!(w >= 1 && w <= kMaxWidth) || w != std::floor(w))
+    if (!(w >= 1 && w <= kMaxPortWidth) || w != std::floor(w))
       throw ParamError("widths", "widths[" + std::to_string(i) +
                                      "] must be a whole number in [1, 1e+06], got " +
                                      format_number(w));
     out.push_back(static_cast<int>(w));
     sum += w;
   }
-  if (sum > kMaxWidth)
+  if (sum > kMaxPortWidth)
     throw ParamError("widths", "the total width must be at most 1e+06, got " +
                                    std::to_string(static_cast<long long>(sum)));
   return out;

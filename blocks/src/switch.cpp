@@ -10,7 +10,7 @@ const ParamTable<Switch::Params>& Switch::param_table() {
                    {"u2>threshold", Criterion::Above},
                    {"u2~=0", Criterion::NonZero}})
           .number("threshold", &Params::threshold, "", "threshold on u2 (unused for u2~=0)")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

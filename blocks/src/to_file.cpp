@@ -84,7 +84,7 @@ const ParamTable<ToFile::Params>& ToFile::param_table() {
                   "CSV file to write (\"{run}\": the run number; relative to the current "
                   "directory)")
           .required()
-          .integer("width", &Params::width, "", "signal width", check::at_least(1));
+          .integer("width", &Params::width, "", "signal width", check::width());
   return t;
 }
 

@@ -14,7 +14,7 @@ const ParamTable<TransportDelay::Params>& TransportDelay::param_table() {
       ParamTable<Params>()
           .number("delay", &Params::delay, "s", "time delay", check::nonnegative())
           .number("initial", &Params::initial, "", "output while t < t0 + delay")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1))
+          .integer("width", &Params::width, "", "signal width", check::width())
           .string("interpolation", &Params::interpolation, "between recorded points",
                   check::one_of({"cubic", "linear"}));
   return t;

@@ -17,7 +17,7 @@ const ParamTable<VariableTransportDelay::Params>& VariableTransportDelay::param_
                   "largest delay: d is clamped to [0, max_delay]; bounds the history kept",
                   check::positive())
           .number("initial", &Params::initial, "", "output while t - d < t0")
-          .integer("width", &Params::width, "", "signal width", check::at_least(1))
+          .integer("width", &Params::width, "", "signal width", check::width())
           .string("interpolation", &Params::interpolation, "between recorded points",
                   check::one_of({"cubic", "linear"}));
   return t;

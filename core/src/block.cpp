@@ -11,6 +11,12 @@ namespace {
 std::string num(double x) { return format_number(x); }
 }  // namespace
 
+void check_port_width(int width, const std::string& port) {
+  if (width < 1 || width > kMaxPortWidth)
+    throw ParamError("width", "must be in [1, " + num(kMaxPortWidth) + "], got " +
+                                  std::to_string(width) + (port.empty() ? "" : " (" + port + ")"));
+}
+
 int Block::input_index(std::string_view name) const {
   for (std::size_t i = 0; i < inputs_.size(); ++i)
     if (inputs_[i].name == name) return static_cast<int>(i);
@@ -75,6 +81,7 @@ int Block::declare_partial(Of of, Wrt wrt) {
            "\", which is not in its feedthrough");
   }
   declares_pattern_ = true;
+  count_elements(1, "Jacobian entry");
   partials_.push_back({of.port, of.index, wrt.port, wrt.index});
   return static_cast<int>(partials_.size()) - 1;
 }
@@ -87,11 +94,20 @@ int Block::declare_diagonal(Of of, Wrt wrt, int count) {
   return first;
 }
 
+void Block::count_elements(long count, const std::string& what) {
+  if (count > kMaxBlockElements - elements_)
+    throw DiagramError("the block declares more than " + std::to_string(kMaxBlockElements) +
+                           " elements (port widths, states, zero crossings and Jacobian "
+                           "entries together) at " +
+                           what,
+                       "reduce its width or its number of inputs, or split it into blocks");
+  elements_ += count;
+}
+
 int Block::add_input(std::string name, int width, bool optional) {
-  if (width < 1)
-    throw ParamError("width",
-                     "must be >= 1, got " + std::to_string(width) + " (input \"" + name + "\")");
+  check_port_width(width, "input \"" + name + "\"");
   if (input_index(name) >= 0) throw DiagramError("duplicate input port \"" + name + "\"");
+  count_elements(width, "input \"" + name + "\"");
   inputs_.push_back({std::move(name), width, optional});
   const int index = static_cast<int>(inputs_.size()) - 1;
   for (auto& o : outputs_)  // Feedthrough::all() means every input, whenever it is declared
@@ -100,10 +116,9 @@ int Block::add_input(std::string name, int width, bool optional) {
 }
 
 int Block::add_output(std::string name, int width, Feedthrough ft) {
-  if (width < 1)
-    throw ParamError("width",
-                     "must be >= 1, got " + std::to_string(width) + " (output \"" + name + "\")");
+  check_port_width(width, "output \"" + name + "\"");
   if (output_index(name) >= 0) throw DiagramError("duplicate output port \"" + name + "\"");
+  count_elements(width, "output \"" + name + "\"");
   std::vector<int> ports;
   if (ft.is_all()) {
     for (std::size_t i = 0; i < inputs_.size(); ++i) ports.push_back(static_cast<int>(i));
@@ -122,17 +137,20 @@ int Block::add_output(std::string name, int width, Feedthrough ft) {
 
 int Block::add_states(const std::vector<double>& initial) {
   const int offset = num_states();
+  count_elements(static_cast<long>(initial.size()), "its states");
   x0_.insert(x0_.end(), initial.begin(), initial.end());
   return offset;
 }
 
 int Block::add_discrete_states(const std::vector<double>& initial) {
   const int offset = num_discrete_states();
+  count_elements(static_cast<long>(initial.size()), "its discrete states");
   xd0_.insert(xd0_.end(), initial.begin(), initial.end());
   return offset;
 }
 
 int Block::add_zero_crossing(std::string name, Crossing direction) {
+  count_elements(1, "zero crossing \"" + name + "\"");
   zero_crossings_.push_back({std::move(name), direction});
   return static_cast<int>(zero_crossings_.size()) - 1;
 }

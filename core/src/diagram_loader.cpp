@@ -78,7 +78,7 @@ struct Session {
   std::vector<std::string> problems;  // the first kMaxProblems
   std::size_t total_problems = 0;
   std::map<std::string, std::shared_ptr<const Json>> files;  // by canonical path, read once
-  long blocks = 0, instances = 0;
+  long blocks = 0, instances = 0, elements = 0;
   std::vector<std::string> unchecked;
   std::vector<std::string> notes;            // DiagramFile::notes
   std::vector<std::string> skipped_plugins;  // listed but not loaded (PluginPolicy::Never)
@@ -357,6 +357,10 @@ class Loader {
       failed.insert(name);
       return;
     }
+    if (session_.elements > limits.max_elements) {  // reported once, by count_elements
+      failed.insert(name);
+      return;
+    }
     if (!registry_.contains(type)) {
       if (session_.refused_plugins) {  // already reported: the type may come from it
         failed.insert(name);
@@ -387,7 +391,7 @@ class Loader {
       return;
     }
     try {
-      out.diagram.add(type, name, evaluated, registry_);
+      count_elements(out.diagram.add(type, name, evaluated, registry_), ptr, who, name, stack);
     } catch (const ParamError& e) {
       const bool known = !e.param().empty() && given.contains(base_param(e.param()));
       problem(known ? ptr + "/params/" + token(base_param(e.param())) : ptr, e.what(), "");
@@ -395,7 +399,27 @@ class Loader {
     } catch (const Error& e) {
       problem(ptr, e.what(), "");
       failed.insert(name);
+    } catch (const std::exception& e) {  // a plugin's constructor, or memory
+      problem(ptr, who + ": building the block failed: " + e.what(), "");
+      failed.insert(name);
     }
+  }
+
+  // The model-wide budget of declared elements (Block::declared_elements), after each block
+  // (which kMaxBlockElements bounds): the memory a load may claim grows with it.
+  void count_elements(const Block& blk, const std::string& ptr, const std::string& who,
+                      const std::string& name, const std::vector<std::string>& stack) {
+    const long n = blk.declared_elements();
+    const long limit = session_.options.limits.max_elements;
+    const bool was_within = session_.elements <= limit;
+    session_.elements += n;
+    if (was_within && session_.elements > limit)  // once, not per block
+      problem(ptr,
+              who + ": more than " + std::to_string(limit) +
+                  " port, state and Jacobian elements in this load (at " + instance_path_ + name +
+                  ", " + std::to_string(n) + " of them" +
+                  (stack.empty() ? "" : "; files " + chain(stack)) + ")",
+              "reduce the widths; LoadLimits::max_elements bounds the model's memory");
   }
 
   // A plugin listed by the diagram: loaded only as the policy allows (plugins are code).

@@ -6,6 +6,7 @@
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/limits.hpp"
 #include "blocksim/subsystem.hpp"
 
 namespace blocksim {
@@ -351,11 +352,36 @@ std::vector<char> quiet_blocks(const std::vector<FlatBlock>& blocks,
   return out;
 }
 
+// Refuses a model beyond kMaxModelElements before any buffer is sized (the sizes below are
+// ints). Diagrams built in code reach here without the loader's running count.
+void check_model_size(const std::vector<FlatBlock>& blocks) {
+  long long total = 0, largest = -1;
+  std::size_t which = 0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const Block& blk = *blocks[b].block;
+    long long n = blk.num_states() + blk.num_discrete_states() +
+                  static_cast<long long>(blk.zero_crossings().size());
+    for (const auto& o : blk.outputs()) n += o.width;
+    total += n;
+    if (n > largest) {
+      largest = n;
+      which = b;
+    }
+  }
+  if (total > kMaxModelElements)
+    throw DiagramError("the model has " + std::to_string(total) +
+                           " signal, state and zero-crossing elements, more than " +
+                           std::to_string(kMaxModelElements) + " (the largest block, \"" +
+                           blocks[which].path + "\", has " + std::to_string(largest) + ")",
+                       "reduce the widths or the number of blocks");
+}
+
 }  // namespace
 
 Model::Model(const Diagram& diagram, const ModelOptions& options) {
   Flattener f(diagram);
   blocks_ = std::move(f.blocks);
+  check_model_size(blocks_);
   const int nb = static_cast<int>(blocks_.size());
 
   // Signal buffer: every output port, then one zero slot for unconnected optional inputs.

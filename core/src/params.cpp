@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "blocksim/limits.hpp"
 #include "suggest.hpp"
 
 namespace blocksim {
@@ -86,6 +87,7 @@ ParamCheck range(double lo, double hi) {
   c.hi = hi;
   return c;
 }
+ParamCheck width() { return range(1, kMaxPortWidth); }
 ParamCheck open_interval(double lo, double hi) {
   ParamCheck c = range(lo, hi);
   c.lo_open = c.hi_open = true;

@@ -29,15 +29,33 @@ void Run::choose_linear_solver(const Model& m, IntegratorSettings& is) {
   const bool assembled = opt_.jacobian == JacobianMethod::Assembled;
   const JacobianBand band = band_of(p);
   const double nnz = p.nnz(), band_size = double(n) * (band.upper + band.lower + 1);
+  // CVODE's band matrix stores upper + 2 lower + 1 diagonals (room for the LU's fill).
+  const double dense_size = double(n) * n,
+               band_storage = double(n) * (band.upper + 2.0 * band.lower + 1);
+  const double max_entries = static_cast<double>(kMaxLinearEntries);
   LinearSolver kind = opt_.linear_solver;
   if (kind == LinearSolver::Auto) {
-    if (n < 64 || nnz > 0.25 * double(n) * n)
+    if ((n < 64 || nnz > 0.25 * dense_size) && (dense_size <= max_entries || !assembled))
       kind = LinearSolver::Dense;
-    else if (band_size <= 4 * nnz || (!assembled && 4 * (band.upper + band.lower + 1) <= n))
+    else if (band_storage <= max_entries &&
+             (band_size <= 4 * nnz || (!assembled && 4 * (band.upper + band.lower + 1) <= n)))
       kind = LinearSolver::Band;
     else
       kind = assembled ? LinearSolver::Sparse : LinearSolver::Dense;
   }
+  const double size = kind == LinearSolver::Dense  ? dense_size
+                      : kind == LinearSolver::Band ? band_storage
+                                                   : 0.0;
+  if (size > max_entries)
+    throw SolverError(std::string("the ") + (kind == LinearSolver::Dense ? "dense" : "band") +
+                          " Newton matrix of " + std::to_string(n) + " states would hold " +
+                          fmt_count(size) + " entries, more than " + fmt_count(max_entries),
+                      assembled
+                          ? "set linear_solver to \"sparse\" or \"auto\" (KLU keeps the structural "
+                            "entries only)"
+                          : "set jacobian to \"assembled\" and linear_solver to \"auto\" or "
+                            "\"sparse\"",
+                      opt_.t_start);
   if (kind == LinearSolver::Band) {
     is.matrix = MatrixKind::Band;
     is.band_upper = std::min(band.upper, n - 1);

@@ -86,8 +86,8 @@ TEST(Abs, JumpAcrossZeroSwitchesAtTheStep) {
 TEST(Abs, ParameterErrors) {
   Diagram d;
   EXPECT_THROW_MSG(d.add("Abs", "a", {{"width", 0}}), ParamError, "block \"a\" (type Abs)",
-                   "parameter \"width\": must be >= 1, got 0");
+                   "parameter \"width\": must be in [1, 1e6], got 0");
   Abs::Params p;
   p.width = 0;
-  EXPECT_THROW_MSG(Abs{p}, ParamError, "parameter \"width\": must be >= 1, got 0");
+  EXPECT_THROW_MSG(Abs{p}, ParamError, "parameter \"width\": must be in [1, 1e6], got 0");
 }

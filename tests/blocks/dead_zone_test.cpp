@@ -91,7 +91,7 @@ TEST(DeadZone, ParameterErrors) {
   EXPECT_THROW_MSG(d.add("DeadZone", "dz", {{"end", "inf"}}), ParamError,
                    "parameter \"end\": expected a number, got string \"inf\"");
   EXPECT_THROW_MSG(d.add("DeadZone", "dz", {{"width", 0}}), ParamError,
-                   "parameter \"width\": must be >= 1, got 0");
+                   "parameter \"width\": must be in [1, 1e6], got 0");
   DeadZone::Params p;
   p.start = -kInfinity;
   EXPECT_THROW_MSG(DeadZone{p}, ParamError, "parameter \"start\": must be finite, got -inf");
@@ -100,5 +100,5 @@ TEST(DeadZone, ParameterErrors) {
   EXPECT_THROW_MSG(DeadZone{p}, ParamError, "parameter \"end\": must be finite, got inf");
   p.end = 0.5;
   p.width = 0;
-  EXPECT_THROW_MSG(DeadZone{p}, ParamError, "parameter \"width\": must be >= 1, got 0");
+  EXPECT_THROW_MSG(DeadZone{p}, ParamError, "parameter \"width\": must be in [1, 1e6], got 0");
 }

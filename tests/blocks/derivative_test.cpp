@@ -66,11 +66,11 @@ TEST(Derivative, ParameterErrors) {
   EXPECT_THROW_MSG(d.add("Derivative", "der", {{"tau", 0.0}}), ParamError,
                    "block \"der\" (type Derivative)", "parameter \"tau\": must be > 0, got 0");
   EXPECT_THROW_MSG(d.add("Derivative", "der", {{"width", 0}}), ParamError,
-                   "parameter \"width\": must be >= 1, got 0");
+                   "parameter \"width\": must be in [1, 1e6], got 0");
   Derivative::Params p;
   p.tau = -1.0;
   EXPECT_THROW_MSG(Derivative{p}, ParamError, "parameter \"tau\": must be > 0, got -1");
   p.tau = 0.1;
   p.width = 0;
-  EXPECT_THROW_MSG(Derivative{p}, ParamError, "parameter \"width\": must be >= 1, got 0");
+  EXPECT_THROW_MSG(Derivative{p}, ParamError, "parameter \"width\": must be in [1, 1e6], got 0");
 }

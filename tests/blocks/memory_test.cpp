@@ -156,5 +156,5 @@ TEST(Memory, ParameterErrors) {
     d.add("Memory", "m", {{"width", 0}});
     Model m(d);
   };
-  EXPECT_THROW_MSG(build(), Error, "width", ">= 1");
+  EXPECT_THROW_MSG(build(), Error, "width", "must be in [1, 1e6], got 0");
 }

@@ -85,8 +85,8 @@ TEST(Product, ParameterErrors) {
   EXPECT_THROW_MSG(d.add("Product", "p", {{"ops", std::string(65, '*')}}), ParamError,
                    "parameter \"ops\": at most 64 inputs");
   EXPECT_THROW_MSG(d.add("Product", "p", {{"width", 0}}), ParamError,
-                   "parameter \"width\": must be >= 1, got 0");
+                   "parameter \"width\": must be in [1, 1e6], got 0");
   Product::Params p;
   p.width = -2;
-  EXPECT_THROW_MSG(Product{p}, ParamError, "parameter \"width\": must be >= 1, got -2");
+  EXPECT_THROW_MSG(Product{p}, ParamError, "parameter \"width\": must be in [1, 1e6], got -2");
 }

@@ -45,8 +45,9 @@ TEST(Recorder, WideSignalLoggedByBlockName) {
 TEST(Recorder, ParameterErrors) {
   Diagram d;
   EXPECT_THROW_MSG(d.add("Recorder", "rec", {{"width", 0}}), ParamError,
-                   "block \"rec\" (type Recorder)", "parameter \"width\": must be >= 1, got 0");
+                   "block \"rec\" (type Recorder)",
+                   "parameter \"width\": must be in [1, 1e6], got 0");
   Recorder::Params p;
   p.width = 0;
-  EXPECT_THROW_MSG(Recorder{p}, ParamError, "parameter \"width\": must be >= 1, got 0");
+  EXPECT_THROW_MSG(Recorder{p}, ParamError, "parameter \"width\": must be in [1, 1e6], got 0");
 }

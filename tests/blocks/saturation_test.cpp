@@ -188,10 +188,10 @@ TEST(Saturation, ParameterErrors) {
                    "parameter \"upper\": expected a number, got string \"big\"",
                    "write infinity as \"inf\" or \"-inf\"");
   EXPECT_THROW_MSG(d.add("Saturation", "s", {{"width", 0}}), ParamError,
-                   "parameter \"width\": must be >= 1, got 0");
+                   "parameter \"width\": must be in [1, 1e6], got 0");
   Saturation::Params p;
   p.width = 0;
-  EXPECT_THROW_MSG(Saturation{p}, ParamError, "parameter \"width\": must be >= 1, got 0");
+  EXPECT_THROW_MSG(Saturation{p}, ParamError, "parameter \"width\": must be in [1, 1e6], got 0");
   p.width = 1;
   p.lower = 2.0;
   EXPECT_THROW_MSG(Saturation{p}, ParamError, "must be greater than lower = 2, got 1");

@@ -88,8 +88,8 @@ TEST(Sign, ElementsAndJumps) {
 TEST(Sign, ParameterErrors) {
   Diagram d;
   EXPECT_THROW_MSG(d.add("Sign", "s", {{"width", 0}}), ParamError, "block \"s\" (type Sign)",
-                   "parameter \"width\": must be >= 1, got 0");
+                   "parameter \"width\": must be in [1, 1e6], got 0");
   Sign::Params p;
   p.width = -1;
-  EXPECT_THROW_MSG(Sign{p}, ParamError, "parameter \"width\": must be >= 1, got -1");
+  EXPECT_THROW_MSG(Sign{p}, ParamError, "parameter \"width\": must be in [1, 1e6], got -1");
 }

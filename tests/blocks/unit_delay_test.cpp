@@ -110,5 +110,5 @@ TEST(UnitDelay, ParameterErrors) {
   EXPECT_THROW_MSG(UnitDelay{p}, ParamError, "parameter \"offset\": must be >= 0, got -2");
   p.offset = 0.0;
   p.width = 0;
-  EXPECT_THROW_MSG(UnitDelay{p}, ParamError, "parameter \"width\": must be >= 1, got 0");
+  EXPECT_THROW_MSG(UnitDelay{p}, ParamError, "parameter \"width\": must be in [1, 1e6], got 0");
 }

@@ -107,7 +107,7 @@ TEST(ZeroOrderHold, ParameterErrors) {
   EXPECT_THROW_MSG(d.add("ZeroOrderHold", "z", {{"sample_time", 1.0}, {"offset", -0.5}}),
                    ParamError, "parameter \"offset\": must be >= 0, got -0.5");
   EXPECT_THROW_MSG(d.add("ZeroOrderHold", "z", {{"sample_time", 1.0}, {"width", 0}}), ParamError,
-                   "parameter \"width\": must be >= 1, got 0");
+                   "parameter \"width\": must be in [1, 1e6], got 0");
   ZeroOrderHold::Params p;  // sample_time defaults to 0: invalid until set
   EXPECT_THROW_MSG(ZeroOrderHold{p}, ParamError, "parameter \"sample_time\": must be > 0, got 0");
   p.sample_time = 1.0;
@@ -115,5 +115,5 @@ TEST(ZeroOrderHold, ParameterErrors) {
   EXPECT_THROW_MSG(ZeroOrderHold{p}, ParamError, "parameter \"offset\": must be >= 0, got inf");
   p.offset = 0.0;
   p.width = 0;
-  EXPECT_THROW_MSG(ZeroOrderHold{p}, ParamError, "parameter \"width\": must be >= 1, got 0");
+  EXPECT_THROW_MSG(ZeroOrderHold{p}, ParamError, "parameter \"width\": must be in [1, 1e6], got 0");
 }

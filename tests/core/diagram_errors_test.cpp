@@ -116,7 +116,7 @@ TEST(ParamErrors, WrongKindAndRange) {
   EXPECT_THROW_MSG(d.add("Gain", "g", {{"k", "two"}}), ParamError,
                    "parameter \"k\": expected a matrix (array of rows), got string \"two\"");
   EXPECT_THROW_MSG(d.add("Gain", "g", {{"width", 0}}), ParamError,
-                   "parameter \"width\": must be >= 1, got 0");
+                   "parameter \"width\": must be in [1, 1e6], got 0");
   EXPECT_THROW_MSG(d.add("Gain", "g", {{"width", 1.5}}), ParamError,
                    "parameter \"width\": expected an integer, got 1.5");
   EXPECT_THROW_MSG(d.add("Sum", "s", {{"signs", "+*"}}), ParamError,

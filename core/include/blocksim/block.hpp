@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "blocksim/context.hpp"
+#include "blocksim/limits.hpp"
 
 namespace blocksim {
 
@@ -78,6 +79,10 @@ struct Wrt {
   static Wrt input(int q, int k = 0) { return {q, k}; }
 };
 
+// Throws ParamError("width", ...) unless 1 <= width <= kMaxPortWidth; `port` names the port in
+// the message. Blocks call it before they allocate by a width given in C++.
+void check_port_width(int width, const std::string& port = "");
+
 class Block {
  public:
   virtual ~Block() = default;
@@ -112,6 +117,9 @@ class Block {
   // element of its feedthrough inputs). The engine composes these into the model's sparsity.
   std::vector<Partial> jacobian_pattern() const;
   bool declares_pattern() const { return declares_pattern_; }
+  // Port widths (inputs and outputs), states, discrete states, zero crossings and declared
+  // partials together: what the block's declarations cost, at most kMaxBlockElements.
+  long declared_elements() const { return elements_; }
   // True when calc_partials() gives the values of the declared entries; otherwise the engine
   // differentiates the block numerically, along the few directions the model's colouring needs.
   bool provides_partials() const { return provides_partials_; }
@@ -200,6 +208,9 @@ class Block {
   double max_step_ = kInfinity;
   std::vector<Partial> partials_;
   bool declares_pattern_ = false, provides_partials_ = false, linear_ = false;
+  long elements_ = 0;  // declared so far, at most kMaxBlockElements
+  // Adds `count` elements, or throws (before they are allocated) past kMaxBlockElements.
+  void count_elements(long count, const std::string& what);
 };
 
 }  // namespace blocksim

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "blocksim/diagram.hpp"
+#include "blocksim/limits.hpp"
 #include "blocksim/params.hpp"
 #include "blocksim/simulator.hpp"
 
@@ -38,6 +39,9 @@ enum class PluginPolicy {
 struct LoadLimits {
   long max_blocks = 200000;  // blocks in all subsystem instances together
   long max_subsystem_instances = 20000;
+  // Declared elements (Block::declared_elements: port widths, states, partials...) in all
+  // instances together, counted after each block is built (one block: kMaxBlockElements).
+  long max_elements = kMaxModelElements;
   std::size_t max_file_bytes = 64u << 20;
 };
 

@@ -17,14 +17,11 @@
 #include <utility>
 #include <vector>
 
+#include "blocksim/limits.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/sim_options.hpp"
 
 namespace blocksim {
-
-// The linear model is dense: (states + outputs) x (states + inputs) entries at most, i.e.
-// about 4000 states (128 MB). Larger requests are refused before any work.
-inline constexpr std::size_t kMaxLinearEntries = 16'000'000;
 
 struct LinearModel {
   std::vector<std::string> states;   // "block" or "block[i]" (path inside subsystems)

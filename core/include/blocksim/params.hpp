@@ -44,6 +44,7 @@ ParamCheck positive();
 ParamCheck nonnegative();
 ParamCheck at_least(double lo);
 ParamCheck range(double lo, double hi);
+ParamCheck width();                              // a port width: [1, kMaxPortWidth]
 ParamCheck open_interval(double lo, double hi);  // lo < x < hi
 ParamCheck extended();  // any number including +-inf (e.g. saturation limits)
 ParamCheck one_of(std::vector<std::string> choices);
