@@ -16,6 +16,7 @@ add_library(blocksim SHARED
   src/linearize.cpp
   src/trim.cpp
   src/model_eval.cpp
+  src/model_fold.cpp
   src/output_log.cpp
   src/event_instant.cpp
   src/run_guards.cpp

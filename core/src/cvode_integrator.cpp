@@ -216,6 +216,16 @@ void CvodeIntegrator::fill_matrix(void* matrix) const {
 const double* CvodeIntegrator::state() const { return N_VGetArrayPointer(BS_Y); }
 
 CvodeIntegrator::Outcome CvodeIntegrator::advance(double tout, double t_stop, bool one_step) {
+  // In normal mode CVODE steps past the output time and interpolates back. An event time that
+  // moved earlier since (a block's next_time_event reads inputs) may now lie inside that last
+  // step, behind CVODE's own time: the solution there is interpolated and CVODE restarts at it.
+  const double tn = internal_time();
+  if (t_stop < tn && t_stop > t_) {
+    restart_x_.resize(static_cast<std::size_t>(n_));
+    interpolate(t_stop, restart_x_.data());
+    reinit(t_stop, restart_x_.data());
+    return Outcome::StopTime;
+  }
   check(CVodeSetStopTime(mem_, t_stop), "CVodeSetStopTime");
   sunrealtype tret = t_;
   const int flag = CVode(mem_, tout, BS_Y, &tret, one_step ? CV_ONE_STEP : CV_NORMAL);

@@ -78,11 +78,12 @@ class CvodeIntegrator {
   double t_;
   void* sunctx_ = nullptr;  // SUNContext
   void* mem_ = nullptr;
-  void* y_ = nullptr;    // N_Vector
-  void* a_ = nullptr;    // SUNMatrix
-  void* ls_ = nullptr;   // SUNLinearSolver
-  void* dky_ = nullptr;  // N_Vector wrapping the caller's buffer for interpolate()
-  SolverStats carried_;  // counters of previous re-initialisations
+  void* y_ = nullptr;              // N_Vector
+  void* a_ = nullptr;              // SUNMatrix
+  void* ls_ = nullptr;             // SUNLinearSolver
+  void* dky_ = nullptr;            // N_Vector wrapping the caller's buffer for interpolate()
+  SolverStats carried_;            // counters of previous re-initialisations
+  std::vector<double> restart_x_;  // the state advance() restarts from (an event moved back)
   mutable std::exception_ptr pending_;
   std::string last_message_;
   sim::CscPattern pattern_;         // of the system's Jacobian, when it gives one

@@ -44,6 +44,9 @@ JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol, bo
     block_inputs_start_[b + 1] = static_cast<int>(block_inputs_.size());
   }
   partials_.assign(static_cast<std::size_t>(std::max(values, 1)), 0.0);
+  constant_ = numeric_blocks_ == 0 && std::all_of(providers_.begin(), providers_.end(), [&](int b) {
+                return m.blocks()[b].block->linear();
+              });
   build_segments(patterns);
   build_loops();
   build_pattern(patterns);
@@ -246,6 +249,19 @@ bool JacobianAssembler::direction(const double* state_seed, int inject, double a
 }
 
 int JacobianAssembler::evaluate(double t, const double* x, const double* fx, double* values) {
+  const bool cache = constant_ && opened_.empty();
+  if (cache && !constant_values_.empty()) {
+    std::copy(x, x + n_, x_.begin());
+    ev_.set_frame(t, x_.data());
+    std::copy(constant_values_.begin(), constant_values_.end(), values);
+    return 0;
+  }
+  const int flag = evaluate_now(t, x, fx, values);
+  if (cache && flag == 0) constant_values_.assign(values, values + pattern_.nnz());
+  return flag;
+}
+
+int JacobianAssembler::evaluate_now(double t, const double* x, const double* fx, double* values) {
   std::copy(x, x + n_, x_.begin());
   ev_.set_frame(t, x_.data());
   if (!ev_.eval_rhs_outputs()) return 1;

@@ -44,7 +44,8 @@ class JacobianAssembler {
 
   // df/dx at (t, x) into values, in pattern() order. fx = f(t, x) when the caller has it (CVODE
   // does), else nullptr. Returns 0, or 1 when a value is not finite (noted in the evaluator).
-  // Leaves the evaluator's frame pointing at its own copy of x.
+  // Leaves the evaluator's frame pointing at its own copy of x. When every block the derivatives
+  // read is linear, the first result is kept and later calls copy it.
   int evaluate(double t, const double* x, const double* fx, double* values);
 
   // Directional derivatives one at a time (linearisation): prepare() at (t, x), then each
@@ -97,6 +98,7 @@ class JacobianAssembler {
   void build_segments(const std::vector<std::vector<Partial>>& patterns);
   void build_pattern(const std::vector<std::vector<Partial>>& patterns);
   void build_loops();
+  int evaluate_now(double t, const double* x, const double* fx, double* values);
   bool run_segments();  // false: a value is not finite (noted)
   bool run_segment(const Segment& s);
   bool loop_pass(const LoopTangents& g);
@@ -127,6 +129,10 @@ class JacobianAssembler {
   std::vector<double> dtangent_;  // derivative tangents: J times the seed
   std::vector<double> scratch_, scratch_minus_, saved_;
   bool central_ = false;
+  // Every block the derivatives read is linear (constant partials): evaluate() computes the
+  // Jacobian once and then copies it.
+  bool constant_ = false;
+  std::vector<double> constant_values_;
   const double* base_f_ = nullptr;  // f(t, x) of the current evaluation
   bool all_outputs_ = false;
   std::vector<int> opened_;     // signal offsets cut by open()

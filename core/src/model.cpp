@@ -1,6 +1,7 @@
 #include "blocksim/model.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <map>
 #include <optional>
 
@@ -376,12 +377,48 @@ void check_model_size(const std::vector<FlatBlock>& blocks) {
                        "reduce the widths or the number of blocks");
 }
 
+// FNV-1a over the structure a snapshot must fit (blocksim/snapshot.hpp).
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ull;
+  void bytes(const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
+  }
+  void text(const std::string& s) {
+    bytes(s.data(), s.size());
+    number(static_cast<long>(s.size()));
+  }
+  void number(long v) { bytes(&v, sizeof v); }
+};
+
+std::string fingerprint_of(const std::vector<FlatBlock>& blocks) {
+  Fnv f;
+  f.number(static_cast<long>(blocks.size()));
+  for (const FlatBlock& fb : blocks) {
+    const Block& b = *fb.block;
+    f.text(fb.path);
+    f.text(fb.type);
+    f.number(b.num_states());
+    f.number(b.num_discrete_states());
+    f.number(static_cast<long>(b.zero_crossings().size()));
+    f.number(static_cast<long>(b.sample_times().size()));
+    for (const auto& in : b.inputs()) f.number(in.width);
+    f.number(-1);
+    for (const auto& out : b.outputs()) f.number(out.width);
+  }
+  static const char* hex = "0123456789abcdef";
+  std::string s(16, '0');
+  for (int i = 0; i < 16; ++i) s[15 - i] = hex[(f.h >> (4 * i)) & 15];
+  return s;
+}
+
 }  // namespace
 
 Model::Model(const Diagram& diagram, const ModelOptions& options) {
   Flattener f(diagram);
   blocks_ = std::move(f.blocks);
   check_model_size(blocks_);
+  fingerprint_ = fingerprint_of(blocks_);
   const int nb = static_cast<int>(blocks_.size());
 
   // Signal buffer: every output port, then one zero slot for unconnected optional inputs.

@@ -49,14 +49,27 @@ ModelEval::ModelEval(const Model& m) : model_(m) {
     if (rhs[k]) rhs_eval_.push_back(eval_[k]);
     if (roots[k]) root_eval_.push_back(eval_[k]);
   }
+  fold_linear_rhs();
+}
+
+void ModelEval::select_accepted(const std::vector<int>& logged_offsets) {
+  const auto need = needed_outputs(
+      model_, [](const Block& b) { return b.has_time_events() || !b.sample_times().empty(); },
+      logged_offsets);
+  accept_eval_.clear();
+  for (std::size_t k = 0; k < eval_.size(); ++k)
+    if (need[k]) accept_eval_.push_back(eval_[k]);
+  accepted_selected_ = true;
 }
 
 // For each step of the schedule: whether the methods of blocks that `uses` selects read it, as
 // their input or through the feedthrough of outputs they read (a block's own outputs are valid
-// in its event handlers and step hook only: context.hpp). Drivers come before readers in the
-// schedule, so one backward walk finds them all.
+// in its event handlers and step hook only: context.hpp), or whether it computes one of
+// `outputs` (signal offsets), or feeds one. Drivers come before readers in the schedule, so one
+// backward walk finds them all.
 std::vector<char> ModelEval::needed_outputs(const Model& m,
-                                            const std::function<bool(const Block&)>& uses) {
+                                            const std::function<bool(const Block&)>& uses,
+                                            const std::vector<int>& outputs) {
   const auto& sched = m.schedule();
   std::vector<int> step_at(static_cast<std::size_t>(m.signal_size()) + 1, -1);  // offset -> step
   for (std::size_t k = 0; k < sched.size(); ++k) {
@@ -64,6 +77,8 @@ std::vector<char> ModelEval::needed_outputs(const Model& m,
     step_at[fb.slots.output_offsets[sched[k].port]] = static_cast<int>(k);
   }
   std::vector<char> need(sched.size(), 0);
+  for (int offset : outputs)
+    if (step_at[offset] >= 0) need[step_at[offset]] = 1;
   auto mark_input = [&](const FlatBlock& fb, int q) {
     if (!fb.slots.input_connected[q]) return;
     const int k = step_at[fb.slots.input_offsets[q]];

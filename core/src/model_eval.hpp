@@ -41,10 +41,26 @@ class ModelEval {
     outputs_not_finite(strict, eval_);
     return false;
   }
+  // At accepted points between events (the run loop in CVODE's normal mode): only the outputs
+  // the logged signals need, and those blocks with time events or sample times read (their
+  // next event is asked there), once select_accepted() has chosen them; otherwise every output.
+  // Events, step hooks and every-step logging evaluate every output (eval_outputs).
+  void eval_accepted_outputs() {
+    if (!accepted_selected_) {
+      eval_outputs(true);
+      return;
+    }
+    run(accept_eval_);
+    for (const EvalStep& e : accept_eval_)
+      if (!all_finite(e.y, e.width)) outputs_not_finite(true, accept_eval_);
+  }
+  void select_accepted(const std::vector<int>& logged_offsets);
   // Only the outputs the derivatives read (directly or through feedthrough), for the RHS; and
   // only those the zero-crossing functions read, for CVODE's root function. Outputs nothing
   // integrated reads (measurements, displays, logged-only signals) wait for accepted points.
-  bool eval_rhs_outputs() { return eval_some(rhs_eval_); }
+  // With linear blocks folded (fold_linear_rhs), only the outputs non-linear blocks read are
+  // computed; the others are substituted into their readers.
+  bool eval_rhs_outputs() { return eval_some(folded() ? rhs_fold_ : rhs_eval_); }
   // Step k of the schedule alone (the start initialises blocks between steps); an algebraic
   // loop is solved at its last step, when all its blocks are initialised.
   void eval_output_step(std::size_t k) {
@@ -67,21 +83,22 @@ class ModelEval {
   void hold(std::vector<std::pair<int, double>> values) { held_ = std::move(values); }
   bool eval_root_outputs() { return eval_some(root_eval_); }
 
-  // dx/dt at the frame (outputs evaluated). 0, or 1 for a non-finite derivative (noted).
+  // dx/dt at the frame (outputs evaluated). 0, or 1 for a non-finite derivative (noted). A
+  // folded evaluation that is not finite is done again unfolded, which names the block whose
+  // output or derivative it is (and is the answer if it is finite).
   int eval_derivatives(double* dx) {
-    const DerivStep* current = nullptr;
-    try {
-      for (const DerivStep& d : derivs_) {
-        current = &d;
-        if (d.linear)
-          eval_linear(dx + d.offset, d.width, d.lin_begin, d.lin_end);
-        else
-          d.block->calc_derivatives(*d.ctx, dx + d.offset);
-      }
-    } catch (...) {
-      rethrow_naming(current->flat);
+    const bool fold = folded();
+    if (fold) {
+      eval_rows(dx, dx_terms_.data(), dx_terms_.data() + dx_terms_.size());
+      for (int i : dx_zero_rows_) dx[i] = 0.0;
     }
+    run_derivatives(fold ? derivs_fold_ : derivs_, dx);
     if (all_finite(dx, model_.num_states())) return 0;
+    if (fold) {
+      if (!eval_some(rhs_eval_)) return 1;
+      run_derivatives(derivs_, dx);
+      if (all_finite(dx, model_.num_states())) return 0;
+    }
     derivatives_not_finite(dx);
     return 1;
   }
@@ -154,6 +171,18 @@ class ModelEval {
       for (; t != last && t->dst == k; ++t)
         acc += t->value * (t->src >= 0 ? sig[t->src] : xs[-t->src - 1]);
       out[k] = acc;
+    }
+  }
+  // out[dst] = the sum of a run of terms with that dst, for each run in [t, last).
+  void eval_rows(double* out, const LinearTerm* t, const LinearTerm* last) const {
+    const double* sig = frame.signals;
+    const double* xs = frame.x;
+    while (t != last) {
+      const int dst = t->dst;
+      double acc = 0.0;
+      for (; t != last && t->dst == dst; ++t)
+        acc += t->value * (t->src >= 0 ? sig[t->src] : xs[-t->src - 1]);
+      out[dst] = acc;
     }
   }
   void run_one(const EvalStep& e) {
@@ -239,10 +268,27 @@ class ModelEval {
     bool linear = false;
     int lin_begin = 0, lin_end = 0;
   };
+  void run_derivatives(const std::vector<DerivStep>& steps, double* dx) {
+    const DerivStep* current = nullptr;
+    try {
+      for (const DerivStep& d : steps) {
+        current = &d;
+        if (d.linear)
+          eval_linear(dx + d.offset, d.width, d.lin_begin, d.lin_end);
+        else
+          d.block->calc_derivatives(*d.ctx, dx + d.offset);
+      }
+    } catch (...) {
+      rethrow_naming(current->flat);
+    }
+  }
+  bool folded() const { return folded_ && held_.empty(); }
   void build_linear_terms();
+  void fold_linear_rhs();  // model_fold.cpp
   void outputs_not_finite(bool strict, const std::vector<EvalStep>& steps);
   static std::vector<char> needed_outputs(const Model& m,
-                                          const std::function<bool(const Block&)>& uses);
+                                          const std::function<bool(const Block&)>& uses,
+                                          const std::vector<int>& outputs = {});
   void derivatives_not_finite(const double* dx);
 
   const Model& model_;
@@ -251,6 +297,16 @@ class ModelEval {
   std::vector<BlockSlots> slots_;  // copies of the model's, contiguous
   std::vector<Context> contexts_;
   std::vector<EvalStep> eval_, rhs_eval_, root_eval_;  // all, for the RHS, for the roots
+  std::vector<EvalStep> accept_eval_;                  // select_accepted()
+  bool accepted_selected_ = false;
+  // The RHS with linear blocks folded into their readers (fold_linear_rhs), used when folded_:
+  // the outputs still computed, the linear blocks' derivatives as one list of rows (dst = the
+  // state), those without terms (zero), and the other blocks' derivatives.
+  std::vector<EvalStep> rhs_fold_;
+  std::vector<LinearTerm> dx_terms_;
+  std::vector<int> dx_zero_rows_;
+  std::vector<DerivStep> derivs_fold_;
+  bool folded_ = false;
   std::vector<LinearTerm> lin_;
   std::vector<DerivStep> derivs_;
   std::vector<std::pair<int, double>> held_;

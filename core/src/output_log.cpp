@@ -13,6 +13,11 @@ OutputLog::OutputLog(ModelEval& ev, const SimOptions& opt, Result& result)
     : ev_(ev), opt_(opt), result_(result) {
   select();
   setup_grid();
+  if (!opt_.log.empty()) {  // a selection: accepted points need only its signals' outputs
+    std::vector<int> offsets;
+    for (const Logged& l : logged_) offsets.push_back(l.offset);
+    ev_.select_accepted(offsets);
+  }
 }
 
 void OutputLog::select() {

@@ -150,14 +150,21 @@ void Run::loop() {
     if (one_step) log_.log_inside_step(*integ_, t_new);
     std::copy(integ_->state(), integ_->state() + ev_.x.size(), ev_.x.begin());
     ev_.set_frame(t_new, ev_.x.data());
-    ev_.eval_outputs(true);
+    const bool root = outcome == CvodeIntegrator::Outcome::Root;
+    const bool stop = outcome == CvodeIntegrator::Outcome::StopTime;  // also at t_end
+    // Between events in normal mode only what the log and the next event time read; at events
+    // and steps with hooks everything.
+    if (one_step || root || stop) {
+      ev_.eval_outputs(true);
+    } else {
+      ev_.eval_accepted_outputs();
+      if (instant_.due_now(t_new)) ev_.eval_outputs(true);
+    }
     run_step_hooks();
 
     // An event instant: see the order of operations in blocksim/simulator.hpp.
     ev_.changed = false;
     ev_.restart = false;
-    const bool root = outcome == CvodeIntegrator::Outcome::Root;
-    const bool stop = outcome == CvodeIntegrator::Outcome::StopTime;  // also at t_end
     bool event = false;
     if (root || stop || instant_.due_now(t_new)) {
       if (opt_.log_events) log_.record(t_new);  // the left limit

@@ -17,18 +17,6 @@ constexpr int kVersion = 1;
 
 // FNV-1a, 64 bits: the fingerprint is a check against mistakes, not against forgery (a file
 // that fakes it still has every size checked before use).
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ull;
-  void bytes(const void* p, std::size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h = (h ^ c[i]) * 1099511628211ull;
-  }
-  void text(const std::string& s) {
-    bytes(s.data(), s.size());
-    number(static_cast<long>(s.size()));
-  }
-  void number(long v) { bytes(&v, sizeof v); }
-};
 
 Json number_to_json(double v) {
   if (std::isnan(v)) return "nan";
@@ -96,26 +84,7 @@ std::string count_text(std::size_t n, const char* what) {
 
 }  // namespace
 
-std::string model_fingerprint(const Model& model) {
-  Fnv f;
-  f.number(static_cast<long>(model.blocks().size()));
-  for (const FlatBlock& fb : model.blocks()) {
-    const Block& b = *fb.block;
-    f.text(fb.path);
-    f.text(fb.type);
-    f.number(b.num_states());
-    f.number(b.num_discrete_states());
-    f.number(static_cast<long>(b.zero_crossings().size()));
-    f.number(static_cast<long>(b.sample_times().size()));
-    for (const auto& in : b.inputs()) f.number(in.width);
-    f.number(-1);
-    for (const auto& out : b.outputs()) f.number(out.width);
-  }
-  static const char* hex = "0123456789abcdef";
-  std::string s(16, '0');
-  for (int i = 0; i < 16; ++i) s[15 - i] = hex[(f.h >> (4 * i)) & 15];
-  return s;
-}
+std::string model_fingerprint(const Model& model) { return model.fingerprint(); }
 
 void check_snapshot_fits(const Snapshot& snap, const Model& model) {
   if (!snap.unsaveable.empty())

@@ -68,6 +68,9 @@ class Model {
   const std::vector<OutputEval>& schedule() const { return schedule_; }
   const std::vector<SignalInfo>& signals() const { return signals_; }
   const std::vector<AlgebraicLoop>& loops() const { return loops_; }
+  // A hash of the structure (paths, types, states, ports) that a snapshot must fit; computed
+  // once here, as every run's final snapshot carries it.
+  const std::string& fingerprint() const { return fingerprint_; }
   // A run with algebraic_loops = "error" of a model compiled to solve loops: throws the
   // DiagramError compiling it that way would have thrown.
   void check_loops_allowed(AlgebraicLoops setting) const;
@@ -115,6 +118,7 @@ class Model {
   std::vector<int> state_blocks_, zc_blocks_, hook_blocks_;
   std::vector<char> quiet_;
   int num_states_ = 0, num_discrete_ = 0, num_zc_ = 0, signal_size_ = 0;
+  std::string fingerprint_;
 };
 
 }  // namespace blocksim

@@ -1,0 +1,220 @@
+// The right-hand side with linear blocks folded into their readers (core/src/model_fold.cpp)
+// against the same model evaluated block by block: every connection of a linear diagram is
+// routed through a non-linear identity block, which keeps every linear output in the buffer
+// (nothing folds across it). Both runs must agree to the solver's tolerance, on random linear
+// diagrams, on a fan-in past the fold's term limit, and where a non-linear block reads a linear
+// output; a non-finite value inside a folded chain is still reported at the block that made it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "blocksim/block.hpp"
+#include "blocksim/diagram.hpp"
+#include "blocksim/model.hpp"
+#include "blocksim/simulator.hpp"
+#include "test_support.hpp"
+
+namespace blocksim {
+namespace {
+
+// y = u, exact partials, but not declared linear: the engine must compute its input.
+class Identity : public Block {
+ public:
+  explicit Identity(int width) {
+    add_input("u", width);
+    add_output("y", width);
+    declare_diagonal(Of::output(0), Wrt::input(0), width);
+    provide_partials();
+    declare_no_time_events();
+  }
+  void calc_output(const Context& ctx, int, double* y) const override {
+    const double* u = ctx.input(0);
+    for (int k = 0; k < outputs()[0].width; ++k) y[k] = u[k];
+  }
+  void calc_partials(const Context&, double* values) const override {
+    for (int k = 0; k < outputs()[0].width; ++k) values[k] = 1.0;
+  }
+};
+
+// Builds the same diagram twice: plain, and with every connection through an Identity.
+struct Twin {
+  Diagram plain, unfolded;
+  int identities = 0;
+  void add(const std::string& type, const std::string& name, const Json& params = {}) {
+    plain.add(type, name, params);
+    unfolded.add(type, name, params);
+  }
+  void connect(const std::string& from, const std::string& to, int width = 1) {
+    plain.connect(from, to);
+    const std::string id = "id" + std::to_string(identities++);
+    unfolded.add_block(id, std::make_shared<Identity>(width), "Identity");
+    unfolded.connect(from, id + ".u");
+    unfolded.connect(id + ".y", to);
+  }
+};
+
+SimOptions tight(double t_end) {
+  SimOptions o = tight_options(t_end, t_end / 20, 1e-10, 1e-12);
+  return o;
+}
+
+void expect_same_run(const Twin& twin, const std::vector<std::string>& signals, double t_end,
+                     double tol, const std::string& where) {
+  SimOptions o = tight(t_end);
+  o.log = signals;
+  const Result a = simulate(twin.plain, o);
+  const Result b = simulate(twin.unfolded, o);
+  ASSERT_EQ(a.t.size(), b.t.size()) << where;
+  for (const auto& s : signals) {
+    const auto ya = a.column(s), yb = b.column(s);
+    for (std::size_t i = 0; i < ya.size(); ++i) {
+      const double scale = 1.0 + std::fabs(yb[i]);
+      ASSERT_NEAR(ya[i], yb[i], tol * scale) << where << ": " << s << " at t = " << a.t[i];
+    }
+  }
+}
+
+// A random linear diagram: a step into gains, sums, lags, integrators, state-space and PID
+// blocks wired at random, with feedback through the blocks that have states.
+Twin random_linear(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0), P(0.5, 2.0);
+  Twin t;
+  t.add("Step", "src", {{"time", 0.1}});
+  std::vector<std::string> outs = {"src.y"};
+  std::vector<std::string> pending;
+  for (int i = 0; i < n; ++i) {
+    const std::string name = "b" + std::to_string(i);
+    std::vector<std::string> inputs;
+    bool may_close_loop = false;
+    switch (rng() % 6) {
+      case 0:
+        t.add("Gain", name, {{"k", U(rng)}});
+        inputs = {"u"};
+        break;
+      case 1:
+        t.add("Sum", name, {{"signs", "+-+"}});
+        inputs = {"u1", "u2", "u3"};
+        break;
+      case 2:
+        t.add("TransferFunction", name, {{"num", {P(rng)}}, {"den", {1.0, P(rng), P(rng)}}});
+        inputs = {"u"};
+        may_close_loop = true;
+        break;
+      case 3:
+        t.add("Integrator", name, {{"x0", {U(rng)}}});
+        inputs = {"u"};
+        may_close_loop = true;
+        break;
+      case 4:
+        t.add("StateSpace", name,
+              {{"A", {{-P(rng), U(rng)}, {U(rng), -P(rng)}}},
+               {"B", {{U(rng)}, {U(rng)}}},
+               {"C", {{U(rng), U(rng)}}},
+               {"D", {{U(rng)}}}});
+        inputs = {"u"};
+        break;
+      default:
+        t.add("PID", name, {{"kp", P(rng)}, {"ki", P(rng)}});
+        inputs = {"r", "y"};
+        break;
+    }
+    for (const auto& in : inputs) {
+      if (may_close_loop && rng() % 2 == 0)
+        pending.push_back(name + "." + in);  // fed later: a loop through this block's states
+      else
+        t.connect(outs[rng() % outs.size()], name + "." + in);
+    }
+    outs.push_back(name + "." + t.plain.entry(name).block->outputs()[0].name);
+  }
+  for (const auto& p : pending) t.connect(outs[rng() % outs.size()], p);
+  return t;
+}
+
+TEST(LinearFold, RandomLinearDiagramsAgreeWithBlockByBlockEvaluation) {
+  std::mt19937 rng(20261217);
+  int compared = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Twin t = random_linear(rng, 3 + trial % 10);
+    std::vector<std::string> logged;
+    for (const auto& e : t.plain.entries())
+      logged.push_back(e.name + "." + e.block->outputs()[0].name);
+    try {
+      expect_same_run(t, logged, 2.0, 1e-6, "random linear diagram " + std::to_string(trial));
+    } catch (const SolverError&) {
+      continue;  // an unstable random loop may blow up in both; the point is where it does not
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 30);
+}
+
+TEST(LinearFold, AFanInBeyondTheTermLimitIsComputedOnceAndStillAgrees) {
+  // 24 integrators x_i' = -x_i + s/24, s = sum of 24 gains of the states: the folded sum of s
+  // has 24 terms (more than the 16 a folded sum may hold), so s is computed and its readers
+  // see one term.
+  Twin t;
+  const int n = 24;
+  t.add("Sum", "s", {{"signs", std::string(n, '+')}});
+  t.add("Gain", "avg", {{"k", 1.0 / n}});
+  t.connect("s.y", "avg.u");
+  for (int i = 0; i < n; ++i) {
+    const std::string x = "x" + std::to_string(i), g = "g" + std::to_string(i),
+                      d = "d" + std::to_string(i);
+    t.add("Integrator", x, {{"x0", {1.0 + i}}});
+    t.add("Gain", g, {{"k", 0.5 + 0.01 * i}});
+    t.add("Sum", d, {{"signs", "+-"}});
+    t.connect(x + ".y", g + ".u");
+    t.connect(g + ".y", "s.u" + std::to_string(i + 1));
+    t.connect("avg.y", d + ".u1");
+    t.connect(x + ".y", d + ".u2");
+    t.connect(d + ".y", x + ".u");
+  }
+  expect_same_run(t, {"x0.y", "x23.y", "avg.y"}, 3.0, 1e-7, "fan-in");
+  // The folded right-hand side (central differences) against the assembled Jacobian.
+  const SimOptions o = tight(0.5);
+  const Model m(t.plain);
+  expect_matches(jacobian_at(m, run_until(o, 0.5)), 1e-6, "fan-in");
+}
+
+TEST(LinearFold, ANonLinearReaderInsideALinearChainSeesItsInput) {
+  // t -> gain 3 -> saturation [-1, 2] -> gain 0.5 -> integrator: the saturation reads the first
+  // gain's output, which must be computed at every evaluation although everything around it
+  // folds. x = 0.5 * integral of min(3 s, 2) ds = t - 1/3 for t >= 2/3.
+  Diagram d;
+  d.add("Clock", "t");
+  d.add("Gain", "k", {{"k", 3.0}});
+  d.add("Saturation", "sat", {{"lower", -1.0}, {"upper", 2.0}});
+  d.add("Gain", "h", {{"k", 0.5}});
+  d.add("Integrator", "x");
+  d.connect("t.y", "k.u");
+  d.connect("k.y", "sat.u");
+  d.connect("sat.y", "h.u");
+  d.connect("h.y", "x.u");
+  SimOptions o = tight(2.0);
+  o.log = {"x.y"};
+  const Result r = simulate(d, o);
+  EXPECT_NEAR(r.at("x.y", 0.6), 0.75 * 0.36, 1e-9);  // 0.75 t^2 before the limit
+  EXPECT_NEAR(r.column("x.y").back(), 2.0 - 1.0 / 3.0, 1e-9);
+}
+
+TEST(LinearFold, ANonFiniteValueInAFoldedChainNamesTheBlockThatMadeIt) {
+  // A step to 1e308 at t = 0.5 into a gain of 10 (folded into the integrator's derivative):
+  // the gain's output is infinite from then on, and the message names the gain.
+  Diagram d;
+  d.add("Step", "u", {{"time", 0.5}, {"final", 1e308}});
+  d.add("Gain", "k", {{"k", 10.0}});
+  d.add("Integrator", "x");
+  d.connect("u.y", "k.u");
+  d.connect("k.y", "x.u");
+  SimOptions o;
+  o.t_end = 1.0;
+  o.log = {"x.y"};
+  EXPECT_THROW_MSG(simulate(d, o), SolverError,
+                   "block \"k\" (type Gain): output \"y\" is NaN or infinite at t = 0.5");
+}
+
+}  // namespace
+}  // namespace blocksim
