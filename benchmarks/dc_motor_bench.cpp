@@ -138,6 +138,11 @@ int main(int argc, char** argv) {
   std::printf("  blocksim (build + compile + run): median %9.1f us\n", mc);
   std::printf("  ratio engine / hand-written: %.3f   (build+compile+run: %.3f)\n", me / mh,
               mc / mh);
+  // The step counts differ by a few per cent (the exact Jacobian and CVODE's difference
+  // quotients differ in the last bits, which BDF's step control amplifies): per step, the
+  // engine's own overhead shows without that noise.
+  std::printf("  per step: hand-written %.3f us, blocksim %.3f us, ratio %.3f\n", mh / h.steps,
+              me / r.stats.steps, (me / r.stats.steps) / (mh / h.steps));
   std::printf("  max |angle difference| on the 1 ms grid: %.2e\n", max_diff);
   const double mt = median(t_tf);
   std::printf("  TransferFunction + PID blocks: median %9.1f us  (%ld steps)  ratio %.3f\n", mt,
