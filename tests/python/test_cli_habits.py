@@ -48,6 +48,10 @@ def test_results_by_extension(cli, tmp_path):
     npz = np.load(paths[".npz"])
     assert set(npz.files) == {"t", "ref.y", "pid.u", "motor.y", "motor.dy"}
     assert np.array_equal(npz["t"], csv["t"]) and np.array_equal(npz["motor.y"], csv["motory"])
+    import zipfile
+    with zipfile.ZipFile(paths[".npz"]) as z:  # every entry's CRC-32 checked against its bytes
+        assert z.testzip() is None
+        assert all(i.compress_type == zipfile.ZIP_STORED for i in z.infolist())
     table = pq.read_table(paths[".parquet"])
     assert table.column_names[0] == "t"
     assert np.array_equal(table.column("motor.y").to_numpy(), csv["motory"])
