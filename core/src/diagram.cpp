@@ -195,14 +195,27 @@ void Diagram::connect(const PortRef& from, const PortRef& to) {
   connections_.push_back({from, to});
 }
 
-void Diagram::remove(const std::string& name) {
-  entry(name);  // throws "unknown block" with a hint
-  entries_.erase(entries_.begin() + static_cast<std::ptrdiff_t>(index_.at(name)));
+void Diagram::remove(const std::string& name) { remove(std::vector<std::string>{name}); }
+
+void Diagram::remove(const std::vector<std::string>& names) {
+  std::vector<char> gone(entries_.size(), 0);
+  for (const auto& name : names) {
+    entry(name);  // throws "unknown block" with a hint, before anything changes
+    gone[index_.at(name)] = 1;
+  }
+  auto removed = [&](const std::string& block) { return gone[index_.at(block)] != 0; };
   connections_.erase(std::remove_if(connections_.begin(), connections_.end(),
                                     [&](const Connection& c) {
-                                      return c.from.block == name || c.to.block == name;
+                                      return removed(c.from.block) || removed(c.to.block);
                                     }),
                      connections_.end());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < entries_.size(); ++i)
+    if (!gone[i]) {
+      if (kept != i) entries_[kept] = std::move(entries_[i]);  // a self-move would empty it
+      ++kept;
+    }
+  entries_.erase(entries_.begin() + static_cast<std::ptrdiff_t>(kept), entries_.end());
   rebuild_indexes();
 }
 

@@ -103,11 +103,13 @@ class Diagram:
         self._d.disconnect(*ports)
         self._source = None
 
-    def remove(self, name: str) -> None:
-        """Remove block ``name`` and every connection into or out of it (DiagramError, with a
-        "did you mean", for an unknown name)."""
-        self._d.remove(name)
-        self._python_blocks.pop(name, None)
+    def remove(self, *names: str) -> None:
+        """Remove the named blocks and every connection into or out of them, in one pass
+        (``d.remove("a", "b")``). DiagramError, with a "did you mean", for an unknown name, and
+        then nothing is removed."""
+        self._d.remove([str(n) for n in names])
+        for name in names:
+            self._python_blocks.pop(str(name), None)
         self._source = None
 
     # --- inspection ---

@@ -206,7 +206,8 @@ void bind_diagram(py::module_& m) {
           py::arg("name"), py::arg("diagram"))
       .def("connect", py::overload_cast<const std::string&, const std::string&>(&Diagram::connect),
            py::arg("src"), py::arg("dst"))
-      .def("remove", &Diagram::remove, py::arg("name"))
+      .def("remove", py::overload_cast<const std::vector<std::string>&>(&Diagram::remove),
+           py::arg("names"))
       .def("disconnect", py::overload_cast<const std::string&>(&Diagram::disconnect),
            py::arg("dst"))
       .def("disconnect",

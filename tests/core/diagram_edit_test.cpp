@@ -97,5 +97,38 @@ TEST(DiagramEdit, DisconnectErrorsSayWhatIsConnected) {
   EXPECT_THROW_MSG(d.disconnect("c.y", "sum.u1"), DiagramError, "sum.u1 is not connected");
 }
 
+TEST(DiagramEdit, RemovingManyBlocksAtOnceKeepsTheRestAndTheirConnections) {
+  // A chain c -> g0 -> g1 -> ... -> g999; every odd gain removed in one call.
+  Diagram d;
+  d.add("Constant", "c");
+  std::vector<std::string> odd;
+  std::string prev = "c.y";
+  for (int i = 0; i < 1000; ++i) {
+    const std::string g = "g" + std::to_string(i);
+    d.add("Gain", g);
+    d.connect(prev, g + ".u");
+    prev = g + ".y";
+    if (i % 2) odd.push_back(g);
+  }
+  d.remove(odd);
+  ASSERT_EQ(d.entries().size(), 501u);
+  EXPECT_EQ(d.entries()[1].name, "g0");
+  EXPECT_EQ(d.entries()[2].name, "g2");
+  EXPECT_EQ(d.connections().size(), 1u);  // only c -> g0 had no removed end
+  EXPECT_NE(d.driver_of({"g0", 0}), nullptr);
+  EXPECT_EQ(d.driver_of({"g2", 0}), nullptr);
+  d.connect("g0.y", "g2.u");  // the indexes are right: a new connection finds both
+  EXPECT_EQ(d.driver_of({"g2", 0})->from.block, "g0");
+}
+
+TEST(DiagramEdit, AnUnknownNameAmongManyRemovesNothing) {
+  Diagram d;
+  d.add("Constant", "a");
+  d.add("Constant", "b");
+  EXPECT_THROW_MSG(d.remove(std::vector<std::string>{"a", "bb"}), DiagramError,
+                   "unknown block \"bb\"");
+  EXPECT_EQ(d.entries().size(), 2u);
+}
+
 }  // namespace
 }  // namespace blocksim

@@ -92,6 +92,15 @@ def test_remove_drops_the_block_and_its_connections():
     np.testing.assert_allclose(r["plant.y"], 4 / 5 * (1 - np.exp(-5 * r.t)), atol=1e-8)
 
 
+def test_remove_takes_many_names_in_one_pass_and_an_unknown_one_removes_nothing():
+    d, _ = p_loop()
+    with pytest.raises(blocksim.DiagramError, match=r'unknown block "nope"'):
+        d.remove("pid", "nope")
+    assert d.blocks == ["ref", "pid", "plant"]
+    d.remove("pid", "ref")
+    assert d.blocks == ["plant"] and d.connections == []
+
+
 def test_disconnect_by_input_or_by_both_ends():
     d, pid = p_loop()
     d.disconnect(pid.y)  # open the loop: the plant sees u = kp = 2, y = 2 (1 - exp(-t))

@@ -68,6 +68,9 @@ class Diagram {
   // Removes block `name` and every connection into or out of it; the other blocks keep their
   // order. Throws DiagramError (with a "did you mean" hint) for an unknown name.
   void remove(const std::string& name);
+  // Removes all these blocks in one pass (removing N blocks one by one costs N passes over the
+  // diagram). Every name is checked first: an unknown one changes nothing.
+  void remove(const std::vector<std::string>& names);
   // Removes the connection into input `to` ("block.port") and returns its source's name;
   // throws DiagramError when nothing drives that input. With `from` too, the connection must be
   // from -> to.
