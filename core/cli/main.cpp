@@ -61,9 +61,17 @@ std::function<void(double)> progress_bar(double t0, double t1) {
   };
 }
 
-void write_partial(const SolverError& e, const std::string& out, const char* before) {
+// The results by extension; --gzip LEVEL compresses an .h5/.hdf5 file (checked before the run).
+void write_result(const Result& r, const std::string& out, int gzip) {
+  if (gzip > 0)
+    r.write_hdf5(out, gzip);
+  else
+    r.write(out);
+}
+
+void write_partial(const SolverError& e, const std::string& out, int gzip, const char* before) {
   if (out.empty() || !e.partial_result()) return;
-  e.partial_result()->write(out);
+  write_result(*e.partial_result(), out, gzip);
   std::fprintf(stderr, "wrote the %zu samples logged before the %s to %s\n",
                e.partial_result()->t.size(), before, out.c_str());
 }
@@ -73,6 +81,7 @@ struct RunArgs {
   std::vector<std::string> sets, x0;
   Json settings;
   bool quiet = false, allow_plugins = false;
+  int gzip = 0;  // gzip level of an .h5 result
 };
 
 // "--x0 motor=[0,1]" or "--x0 lag=0.5": a block's whole initial state vector.
@@ -118,7 +127,7 @@ int run(const RunArgs& a) {
   catch_sigint();
   try {
     const Result r = df.model ? simulate(*df.model, df.options) : simulate(df.diagram, df.options);
-    if (!out.empty()) r.write(out);
+    if (!out.empty()) write_result(r, out, a.gzip);
     save_state(&r, a.save_state);
     if (!a.quiet)
       std::fprintf(
@@ -129,12 +138,12 @@ int run(const RunArgs& a) {
     return kOk;
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "\n%s\n", e.what());  // "interrupted at t = ..."
-    write_partial(e, out, "interruption");
+    write_partial(e, out, a.gzip, "interruption");
     save_state(e.partial_result().get(), a.save_state);
     return kInterrupted;
   } catch (const SolverError& e) {
     std::fprintf(stderr, "\nsimulation failed: %s\n", e.what());
-    write_partial(e, out, "failure");
+    write_partial(e, out, a.gzip, "failure");
     return kSimulationFailed;
   }
 }
@@ -174,6 +183,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--dt", dt, "the output step (--output-step) [s]");
   run_cmd->add_option("--out", run_args.out,
                       "write results: .csv, .json, .parquet, .npz or .h5/.hdf5 (by extension)");
+  run_cmd->add_option("--gzip", run_args.gzip, "compress an .h5/.hdf5 result: gzip level 1-9")
+      ->check(CLI::Range(0, 9));
   run_cmd->add_option("--log", log, "signals to log (\"block.port\" or \"block\")");
   run_cmd->add_flag("-q,--quiet", run_args.quiet, "no progress or summary");
   run_cmd->add_flag("--allow-plugins", run_args.allow_plugins,
@@ -221,6 +232,11 @@ int main(int argc, char** argv) {
       if (run_cmd->count("--dt")) settings["output_step"] = dt;
       if (!log.empty()) settings["log"] = log;
       if (!run_args.out.empty()) check_result_path(run_args.out);  // before the run, not after
+      if (run_args.gzip > 0 && !is_hdf5_path(run_args.out))
+        throw Error("--gzip " + std::to_string(run_args.gzip) +
+                        " compresses .h5/.hdf5 results, not " +
+                        (run_args.out.empty() ? std::string("no --out") : run_args.out),
+                    "write --out results.h5, or drop --gzip");
       run_args.settings = settings;
       return run(run_args);
     }

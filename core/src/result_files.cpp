@@ -191,6 +191,11 @@ class ZipWriter {
 
 }  // namespace
 
+bool is_hdf5_path(const std::string& path) {
+  const std::string ext = extension(path);
+  return ext == ".h5" || ext == ".hdf5";
+}
+
 void check_result_path(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
@@ -215,7 +220,7 @@ void Result::write(const std::string& path) const {
   const std::string ext = extension(path);
   if (ext == ".parquet") return write_parquet(path);
   if (ext == ".npz") return write_npz(path);
-  if (ext == ".h5" || ext == ".hdf5") return write_hdf5(path);
+  if (is_hdf5_path(path)) return write_hdf5(path);
   if (ext == ".csv") return write_csv(path);
   std::ofstream f(path);
   if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");

@@ -72,6 +72,22 @@ def test_hdf5_results_match_the_csv(cli, tmp_path):
             np.testing.assert_allclose(f[name][()], csv[column], rtol=1e-15, atol=0)
 
 
+def test_gzip_compresses_an_hdf5_result_and_is_refused_for_other_files(cli, tmp_path):
+    h5py = pytest.importorskip("h5py")
+    plain, packed = tmp_path / "plain.h5", tmp_path / "packed.h5"
+    assert run(cli, "run", E1, "-q", "--out", str(plain)).returncode == 0
+    assert run(cli, "run", E1, "-q", "--out", str(packed), "--gzip", "6").returncode == 0
+    assert packed.stat().st_size < 0.8 * plain.stat().st_size  # 91 kB against 137 kB for E1
+    with h5py.File(plain, "r") as a, h5py.File(packed, "r") as b:
+        assert b["motor.y"].compression == "gzip" and b["motor.y"].compression_opts == 6
+        for name in a:
+            assert np.array_equal(a[name][()], b[name][()]), name
+    bad = run(cli, "run", E1, "-q", "--out", str(tmp_path / "r.csv"), "--gzip", "6")
+    assert bad.returncode == 2 and "--gzip 6 compresses .h5/.hdf5 results" in bad.stderr
+    assert not (tmp_path / "r.csv").exists()  # refused before the run
+    assert run(cli, "run", E1, "-q", "--out", str(packed), "--gzip", "12").returncode != 0
+
+
 def test_python_result_writes_hdf5_by_extension(tmp_path):
     h5py = pytest.importorskip("h5py")
     import blocksim

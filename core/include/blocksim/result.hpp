@@ -97,6 +97,9 @@ class Result {
 // Whether this build writes HDF5 files (-DBLOCKSIM_WITH_HDF5; wheels go without).
 bool has_hdf5();
 
+// True for a path ending in .h5 or .hdf5 (any case): the HDF5 result format.
+bool is_hdf5_path(const std::string& path);
+
 // Throws unless `path` can name a results file: ParamError for an extension other than .csv,
 // .json, .parquet, .npz, .h5 and .hdf5, Error for a folder. Front ends call it before a run.
 void check_result_path(const std::string& path);
