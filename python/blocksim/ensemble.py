@@ -39,7 +39,8 @@ class _Distribution:
     _name = ""
 
     def spec(self) -> str:
-        args = ", ".join(repr(getattr(self, f.name)) for f in dataclasses.fields(self))
+        args = ", ".join(repr(getattr(self, f.name))
+                         for f in dataclasses.fields(self))  # type: ignore[arg-type]
         return f"{self._name}({args})"
 
     def quantile(self, u: float) -> float:

@@ -24,7 +24,7 @@ import os
 import pathlib
 import sys
 import time
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
@@ -113,7 +113,7 @@ class Run:
     path: pathlib.Path
     diagram: blocksim.Diagram
     result: "blocksim.Result"
-    panels: dict
+    panels: dict[str, Any]
     metrics: Metrics
 
 
@@ -146,7 +146,7 @@ EXPERIMENTS = [
 # StepInfo locate the peak exactly (the peak times of eq. 3 are measured with it). E3 is drawn
 # like the paper's Fig. 6: (a) the disturbance, (b) the SMC output u, (c) the error in percent
 # of the reference.
-PANELS = {
+PANELS: dict[str, dict[str, Any]] = {
     "E1": {"a_smc": "smc.u", "a_pid": "ref.y", "b": "pid.u", "c": "motor.y",
            "y": "motor.y", "y_dot": "motor.dy",
            "labels": {"a": "u: PID reference [rad]", "b": "motor voltage V [V]",
@@ -246,9 +246,9 @@ def identify_experiment(exp: "Experiment", pid: Run, smc_path: pathlib.Path) -> 
     ident = Identification(models, overrides, {k: float(now[k]) for k in names},
                            {k: float(stored[k]) for k in names + list(overrides)})
     if exp.key != "E4":  # the diagram's eq. (3) and identify_from_overshoot must agree
-        for k, v in (("delta", models[0].zeta), ("wn", models[0].w_n)):
-            if not math.isclose(ident.derived[k], v, rel_tol=1e-12):
-                raise SystemExit(f"{smc_path.name}: {k} = {ident.derived[k]!r} from the "
+        for name, v in (("delta", models[0].zeta), ("wn", models[0].w_n)):
+            if not math.isclose(ident.derived[name], v, rel_tol=1e-12):
+                raise SystemExit(f"{smc_path.name}: {name} = {ident.derived[name]!r} from the "
                                  f"overrides, eq. (3) gives {v!r}")
     return ident
 
@@ -682,7 +682,8 @@ def main(argv: list[str] | None = None) -> int:
     results = []
     identified: dict[str, Identification] = {}
     for exp in EXPERIMENTS:
-        runs, ident = {}, None
+        runs: dict[str, Run] = {}
+        ident: Identification | None = None
         for label, f in [("PID", exp.pid), ("SMC-PID", exp.smc)] + list(exp.extra.items()):
             if not (paper / f).exists():
                 continue
@@ -696,11 +697,11 @@ def main(argv: list[str] | None = None) -> int:
                     f"{k} {v:.7g}" for k, v in ident.derived.items()))
             try:
                 runs[label] = run_one(exp.key, label, paper / f,
-                                      ident.overrides if label != "PID" else None)
+                                      ident.overrides if label != "PID" and ident else None)
             except blocksim.SolverError as e:
                 progress(f"{exp.key} {label}: run failed: {e}")
                 continue
-            if label != "PID":
+            if label != "PID" and ident is not None:
                 ident.deviation[label] = deviation_from_stored(runs[label])
             m = runs[label].metrics
             progress(f"{exp.key} {label:38s} overshoot {100 * m.overshoot:8.3f} %  "

@@ -104,8 +104,9 @@ def _write(self: Result, path) -> None:
     return _engine_write(self, path)
 
 
-Result.write = _write
-Result.write_hdf5 = _write_hdf5
-Result.plot = _plot
-Result.to_pandas = _to_pandas
-Result._repr_html_ = _repr_html_
+# The engine's Result gains its Python-side methods (the stubs in _core.pyi declare them).
+Result.write = _write  # type: ignore[method-assign]
+Result.write_hdf5 = _write_hdf5  # type: ignore[method-assign]
+Result.plot = _plot  # type: ignore[method-assign]
+Result.to_pandas = _to_pandas  # type: ignore[method-assign]
+Result._repr_html_ = _repr_html_  # type: ignore[attr-defined]

@@ -19,12 +19,10 @@ def test_core_stubs_match_the_module(tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
 
 
-def test_the_diagram_api_type_checks(tmp_path):
-    """The Python-level API (handles, blocksim.blocks, describe, Diagram) is annotated and
-    agrees with the stubs; the other modules are checked only where these import them."""
-    files = ["blocksim/blocks.py", "blocksim/block_docs.py", "blocksim/handles.py",
-             "blocksim/diagram.py"]
-    r = subprocess.run([sys.executable, "-m", "mypy", "--follow-imports=silent",
-                        "--cache-dir", str(tmp_path), *files],
+def test_the_package_type_checks(tmp_path):
+    """Every module of the package is annotated and agrees with the stubs (third-party
+    libraries without stubs, such as pandas, tqdm and control, count as Any)."""
+    r = subprocess.run([sys.executable, "-m", "mypy", "--ignore-missing-imports",
+                        "--cache-dir", str(tmp_path), "blocksim"],
                        capture_output=True, text=True, timeout=300, cwd=ROOT / "python")
     assert r.returncode == 0, r.stdout + r.stderr
