@@ -64,27 +64,29 @@ void ModelEval::fold_linear_rhs() {
     if (!d.linear) keep_inputs(d.flat);
 
   const std::size_t lin_before = lin_.size();
+  // The folded terms may not grow past a few times the plain ones (a wide matrix gain reading
+  // folded signals would): past this budget the RHS is left unfolded.
+  const std::size_t budget = 4 * lin_before + 4096;
+  std::size_t used = 0;
   std::vector<Term> row;
-  // Row k of the terms lin_[first, last) (sorted by row) over roots.
-  auto expand = [&](int first, int last, int k) {
+  // The next row (dst == k) of a step's terms, sorted by row, from *t on, over roots.
+  auto expand = [&](const LinearTerm*& t, const LinearTerm* last, int k) {
     row.clear();
-    for (int i = first; i < last; ++i) {
-      const LinearTerm& t = lin_[i];
-      if (t.dst != k) continue;
-      if (t.src >= 0 && begin[t.src] >= 0) {
-        for (int j = begin[t.src]; j < end[t.src]; ++j)
-          row.emplace_back(pool[j].first, t.value * pool[j].second);
+    for (; t != last && t->dst == k; ++t) {
+      if (t->src >= 0 && begin[t->src] >= 0) {
+        for (int j = begin[t->src]; j < end[t->src]; ++j)
+          row.emplace_back(pool[j].first, t->value * pool[j].second);
       } else {
-        row.emplace_back(t.src, t.value);
+        row.emplace_back(t->src, t->value);
       }
     }
     merge(row);
-  };
-  auto append = [&](int k) {
-    for (const Term& t : row) lin_.push_back({k, t.first, t.second});
+    used += row.size();
   };
   std::size_t cost_plain = 0, cost_folded = 0;  // terms, and 2 per step evaluated
-  std::vector<std::vector<Term>> rows;
+  std::vector<Term> rows;                       // one step's rows, together
+  std::vector<int> row_start;
+  bool over_budget = false;
   for (const EvalStep& e : rhs_eval_) {
     cost_plain += 2 + (e.linear ? static_cast<std::size_t>(e.lin_end - e.lin_begin) : 0);
     if (!e.linear) {
@@ -94,45 +96,54 @@ void ModelEval::fold_linear_rhs() {
     }
     const auto offset = static_cast<std::size_t>(e.y - signals.data());
     bool compute = false;
-    rows.resize(static_cast<std::size_t>(e.width));
-    for (int k = 0; k < e.width; ++k) {
-      expand(e.lin_begin, e.lin_end, k);
-      rows[k] = row;
+    rows.clear();
+    row_start.assign(1, 0);
+    const LinearTerm* t = lin_.data() + e.lin_begin;
+    const LinearTerm* last = lin_.data() + e.lin_end;
+    for (int k = 0; k < e.width && !over_budget; ++k) {
+      expand(t, last, k);
+      rows.insert(rows.end(), row.begin(), row.end());
+      row_start.push_back(static_cast<int>(rows.size()));
       compute = compute || kept[offset + k] || row.size() > kMaxFoldedTerms;
+      over_budget = used > budget;
     }
+    if (over_budget) break;
     if (!compute) {  // substituted into its readers
       for (int k = 0; k < e.width; ++k) {
-        begin[offset + k] = static_cast<int>(pool.size());
-        pool.insert(pool.end(), rows[k].begin(), rows[k].end());
-        end[offset + k] = static_cast<int>(pool.size());
+        begin[offset + k] = static_cast<int>(pool.size()) + row_start[k];
+        end[offset + k] = static_cast<int>(pool.size()) + row_start[k + 1];
       }
+      pool.insert(pool.end(), rows.begin(), rows.end());
       continue;
     }
     EvalStep f = e;
     f.lin_begin = static_cast<int>(lin_.size());
-    for (int k = 0; k < e.width; ++k) {
-      row = rows[k];
-      append(k);
-    }
+    for (int k = 0; k < e.width; ++k)
+      for (int r = row_start[k]; r < row_start[k + 1]; ++r)
+        lin_.push_back({k, rows[r].first, rows[r].second});
     f.lin_end = static_cast<int>(lin_.size());
     cost_folded += 2 + static_cast<std::size_t>(f.lin_end - f.lin_begin);
     rhs_fold_.push_back(f);
   }
-  for (const DerivStep& d : derivs_) {
+  for (std::size_t i = 0; i < derivs_.size() && !over_budget; ++i) {
+    const DerivStep& d = derivs_[i];
     cost_plain += 2 + (d.linear ? static_cast<std::size_t>(d.lin_end - d.lin_begin) : 0);
     if (!d.linear) {
       derivs_fold_.push_back(d);
       cost_folded += 2;
       continue;
     }
-    for (int k = 0; k < d.width; ++k) {
-      expand(d.lin_begin, d.lin_end, k);
+    const LinearTerm* t = lin_.data() + d.lin_begin;
+    const LinearTerm* last = lin_.data() + d.lin_end;
+    for (int k = 0; k < d.width && !over_budget; ++k) {
+      expand(t, last, k);
       if (row.empty()) dx_zero_rows_.push_back(d.offset + k);
-      for (const Term& t : row) dx_terms_.push_back({d.offset + k, t.first, t.second});
+      for (const Term& term : row) dx_terms_.push_back({d.offset + k, term.first, term.second});
       cost_folded += row.size();
+      over_budget = used > budget;
     }
   }
-  folded_ = cost_folded < cost_plain;
+  folded_ = !over_budget && cost_folded < cost_plain;
   if (!folded_) {
     lin_.resize(lin_before);
     rhs_fold_.clear();

@@ -200,6 +200,21 @@ TEST(LinearFold, ANonLinearReaderInsideALinearChainSeesItsInput) {
   EXPECT_NEAR(r.column("x.y").back(), 2.0 - 1.0 / 3.0, 1e-9);
 }
 
+TEST(LinearFold, WideBlocksFoldInTimeLinearInTheirWidth) {
+  // x' = 2 x for 200,000 states through one Gain: folding walks each block's terms once (it
+  // once scanned all of a block's terms for each of its rows: 4e10 steps here).
+  const int n = 200000;
+  Diagram d;
+  d.add("Integrator", "x", {{"x0", std::vector<double>(n, 1.0)}});
+  d.add("Gain", "k", {{"k", 2.0}, {"width", n}});
+  d.connect("x.y", "k.u");
+  d.connect("k.y", "x.u");
+  SimOptions o = tight(0.01);
+  o.log = {"x.y"};
+  const Result r = simulate(d, o);
+  EXPECT_NEAR(r.series.at(0).data.back(), std::exp(0.02), 1e-8);
+}
+
 TEST(LinearFold, ANonFiniteValueInAFoldedChainNamesTheBlockThatMadeIt) {
   // A step to 1e308 at t = 0.5 into a gain of 10 (folded into the integrator's derivative):
   // the gain's output is infinite from then on, and the message names the gain.
