@@ -47,9 +47,14 @@ JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol, bo
   constant_ = numeric_blocks_ == 0 && std::all_of(providers_.begin(), providers_.end(), [&](int b) {
                 return m.blocks()[b].block->linear();
               });
-  build_segments(patterns);
+  std::vector<PortEntries> by_port(nb);
+  for (std::size_t b = 0; b < nb; ++b)
+    if (!patterns[b].empty())
+      by_port[b] =
+          group_by_port(patterns[b], static_cast<int>(m.blocks()[b].block->outputs().size()));
+  build_segments(patterns, by_port);
   build_loops();
-  build_pattern(patterns);
+  build_pattern(patterns, by_port);
 
   std::vector<int> colour = colour_columns(pattern_, num_colours_);
   colour_start_.assign(static_cast<std::size_t>(num_colours_) + 1, 0);
@@ -82,7 +87,8 @@ int JacobianAssembler::source_index(const FlatBlock& fb, int wrt_port, int wrt_i
 
 // Segments in evaluation order (the outputs the derivatives read, then every block's
 // derivatives), each providing block's entries as terms.
-void JacobianAssembler::build_segments(const std::vector<std::vector<Partial>>& patterns) {
+void JacobianAssembler::build_segments(const std::vector<std::vector<Partial>>& patterns,
+                                       const std::vector<PortEntries>& by_port) {
   const Model& m = ev_.model();
   auto add = [&](int b, int port, int dst, int size, int loop) {
     const FlatBlock& fb = m.blocks()[b];
@@ -90,13 +96,12 @@ void JacobianAssembler::build_segments(const std::vector<std::vector<Partial>>& 
               dst, size, static_cast<int>(terms_.size()),
               0};
     s.loop = loop;
-    if (!s.numeric)
-      for (std::size_t e = 0; e < patterns[b].size(); ++e) {
+    if (!s.numeric && !patterns[b].empty())
+      for (int i = by_port[b].first(port); i < by_port[b].last(port); ++i) {
+        const int e = by_port[b].entry(i);
         const Partial& p = patterns[b][e];
-        if (p.of_port != port) continue;
         const int src = source_index(fb, p.wrt_port, p.wrt_index);
-        if (src >= 0)
-          terms_.push_back({dst + p.of_index, src, partial_offset_[b] + static_cast<int>(e)});
+        if (src >= 0) terms_.push_back({dst + p.of_index, src, partial_offset_[b] + e});
       }
     s.term_end = static_cast<int>(terms_.size());
     segments_.push_back(s);
@@ -134,7 +139,8 @@ void JacobianAssembler::build_loops() {
 
 // The states each output element depends on, along the evaluation order (a stamp per row
 // removes duplicates), then the same for each derivative: the rows of df/dx.
-void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& patterns) {
+void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& patterns,
+                                      const std::vector<PortEntries>& by_port) {
   const Model& m = ev_.model();
   std::vector<int> dep_begin(static_cast<std::size_t>(signal_size_), 0), dep_end(dep_begin);
   std::vector<int> deps;  // the sets of every output element, back to back
@@ -169,10 +175,9 @@ void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& p
     const FlatBlock& fb = m.blocks()[s.block];
     const auto& pat = patterns[s.block];
     order.clear();  // this segment's entries by row
-    for (std::size_t e = 0; e < pat.size(); ++e)
-      if (pat[e].of_port == s.port) order.push_back(static_cast<int>(e));
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return pat[a].of_index < pat[b].of_index; });
+    if (!pat.empty())
+      for (int i = by_port[s.block].first(s.port); i < by_port[s.block].last(s.port); ++i)
+        order.push_back(by_port[s.block].entry(i));
     std::size_t e = 0;
     for (int k = 0; k < s.size; ++k, ++row_id) {
       const int begin = static_cast<int>(deps.size());

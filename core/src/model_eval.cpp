@@ -6,6 +6,7 @@
 #include <new>
 
 #include "blocksim/errors.hpp"
+#include "jacobian_structure.hpp"
 
 namespace blocksim::sim {
 
@@ -147,19 +148,30 @@ std::vector<int> ModelEval::evaluation_order() const {
 
 // Linear blocks' terms, from their partials, evaluated once (they are constants). An entry that
 // is a term of an unconnected input (which reads zeros) is left out.
+// Each linear block's pattern and values are read once and its terms grouped by port (a Demux
+// has up to 1024 ports: scanning its pattern per port was quadratic).
 void ModelEval::build_linear_terms() {
   frame.x = x.data();
-  std::vector<double> values;
+  const auto nb = model_.blocks().size();
+  std::vector<std::vector<Partial>> patterns(nb);
+  std::vector<std::vector<double>> values(nb);
+  std::vector<PortEntries> by_port(nb);
+  auto prepare = [&](int b) {
+    if (!by_port[b].begin.empty()) return;
+    const FlatBlock& fb = model_.blocks()[b];
+    patterns[b] = fb.block->jacobian_pattern();
+    values[b].assign(patterns[b].size(), 0.0);
+    guarded(b, [&] { fb.block->calc_partials(contexts_[b], values[b].data()); });
+    by_port[b] = group_by_port(patterns[b], static_cast<int>(fb.block->outputs().size()));
+  };
   auto add_terms = [&](int b, int port, bool& linear, int& begin, int& end) {
+    prepare(b);
     linear = true;
     const FlatBlock& fb = model_.blocks()[b];
-    const std::vector<Partial> pattern = fb.block->jacobian_pattern();
-    values.assign(pattern.size(), 0.0);
-    guarded(b, [&] { fb.block->calc_partials(contexts_[b], values.data()); });
     begin = static_cast<int>(lin_.size());
-    for (std::size_t e = 0; e < pattern.size(); ++e) {
-      const Partial& p = pattern[e];
-      if (p.of_port != port) continue;
+    for (int i = by_port[b].first(port); i < by_port[b].last(port); ++i) {
+      const int e = by_port[b].entry(i);
+      const Partial& p = patterns[b][e];
       int src;
       if (p.wrt_port < 0) {
         src = -(fb.slots.x_offset + p.wrt_index) - 1;
@@ -167,11 +179,9 @@ void ModelEval::build_linear_terms() {
         if (!fb.slots.input_connected[p.wrt_port]) continue;
         src = fb.slots.input_offsets[p.wrt_port] + p.wrt_index;
       }
-      lin_.push_back({p.of_index, src, values[e]});
+      lin_.push_back({p.of_index, src, values[b][e]});  // by row: group_by_port's order
     }
     end = static_cast<int>(lin_.size());
-    std::stable_sort(lin_.begin() + begin, lin_.end(),
-                     [](const LinearTerm& l, const LinearTerm& r) { return l.dst < r.dst; });
   };
   for (EvalStep& e : eval_)
     if (e.block->linear()) add_terms(e.flat, e.port, e.linear, e.lin_begin, e.lin_end);
