@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <new>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/limits.hpp"
 #include "blocksim/model.hpp"
+#include "blocksim/registry.hpp"
 #include "blocksim/simulator.hpp"
 #include "test_support.hpp"
 
@@ -120,6 +122,22 @@ TEST(SizeLimits, TheLoaderCountsElementsAfterEachBlockAndStopsBuilding) {
   }
   o.limits.max_elements = 104;
   EXPECT_NO_THROW(load_diagram_json(doc, "many.json", ".", o));
+}
+
+TEST(SizeLimits, AConstructorThatThrowsSomethingElseIsALocatedProblemOfTheLoad) {
+  // A plugin's constructor running out of memory (or throwing its own exception type) is
+  // reported at the block's pointer, like a ParamError, not as an unlocated std::exception.
+  Registry registry;
+  BlockType t;
+  t.name = "Greedy";
+  t.defaults = Json::object();
+  t.create = [](const Json&) -> std::shared_ptr<Block> { throw std::bad_alloc(); };
+  t.normalize = [](const Json& p) { return p; };
+  registry.add(t);
+  const Json doc = Json::parse(R"({"version": 1, "blocks": [{"name": "g", "type": "Greedy"}]})");
+  EXPECT_THROW_MSG(load_diagram_json(doc, "greedy.json", ".", LoadOptions{}, registry),
+                   DiagramError, "greedy.json:/blocks/0: block \"g\"",
+                   "building the block failed: std::bad_alloc");
 }
 
 // dx/dt = -x for `n` states: an Integrator of width n fed back through a Gain.
