@@ -153,20 +153,23 @@ void Run::loop() {
     const bool root = outcome == CvodeIntegrator::Outcome::Root;
     const bool stop = outcome == CvodeIntegrator::Outcome::StopTime;  // also at t_end
     // Between events in normal mode only what the log and the next event time read; at events
-    // and steps with hooks everything.
-    if (one_step || root || stop) {
+    // and steps with hooks everything. Normal mode has no hooks, so `due` holds after them too.
+    bool due = root || stop;
+    if (one_step || due) {
       ev_.eval_outputs(true);
     } else {
       ev_.eval_accepted_outputs();
-      if (instant_.due_now(t_new)) ev_.eval_outputs(true);
+      due = instant_.due_now(t_new);
+      if (due) ev_.eval_outputs(true);
     }
     run_step_hooks();
+    if (one_step && !due) due = instant_.due_now(t_new);  // hooks may move the next event
 
     // An event instant: see the order of operations in blocksim/simulator.hpp.
     ev_.changed = false;
     ev_.restart = false;
     bool event = false;
-    if (root || stop || instant_.due_now(t_new)) {
+    if (due) {
       if (opt_.log_events) log_.record(t_new);  // the left limit
       event = instant_.handle(t_new, root ? integ_.get() : nullptr);
     }
