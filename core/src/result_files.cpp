@@ -202,6 +202,11 @@ void check_result_path(const std::string& path) {
     throw Error(path + ": is a folder, not a file",
                 "give a file name in it, e.g. " +
                     (path.empty() || path.back() == '/' ? path : path + "/") + "results.csv");
+  // A FIFO would block the write until someone reads it, a device would take the bytes.
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+    throw Error(path + ": is not a regular file (a FIFO, device or socket)",
+                "write results to a regular file");
   const std::string ext = extension(path);
   if (ext != ".csv" && ext != ".json" && ext != ".parquet" && ext != ".npz" && ext != ".h5" &&
       ext != ".hdf5")

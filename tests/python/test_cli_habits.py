@@ -88,6 +88,16 @@ def test_gzip_compresses_an_hdf5_result_and_is_refused_for_other_files(cli, tmp_
     assert run(cli, "run", E1, "-q", "--out", str(packed), "--gzip", "12").returncode != 0
 
 
+def test_results_to_a_fifo_are_refused_before_the_run(cli, tmp_path):
+    import os
+    for ext in (".npz", ".csv", ".h5"):
+        fifo = tmp_path / f"pipe{ext}"
+        os.mkfifo(fifo)
+        r = run(cli, "run", E1, "-q", "--out", str(fifo))  # once blocked on the FIFO
+        assert r.returncode == 2 and "is not a regular file" in r.stderr, r.stderr
+        assert "HDF5" not in r.stderr
+
+
 def test_python_result_writes_hdf5_by_extension(tmp_path):
     h5py = pytest.importorskip("h5py")
     import blocksim
