@@ -1,4 +1,7 @@
-# Benchmarks print times and ratios; they are never timed assertions in tests.
+# Benchmarks print times and ratios; they are never timed assertions in tests. Each also runs
+# its hand-written program with the engine's SUNDIALS kernels (core/src/sundials_kernels.hpp,
+# exported by libblocksim), to show the engine's own overhead apart from theirs.
+include_directories(${PROJECT_SOURCE_DIR}/core/src)
 add_executable(bench_dc_motor dc_motor_bench.cpp handwritten_dc_motor.cpp)
 target_link_libraries(bench_dc_motor PRIVATE blocksim SUNDIALS::cvode SUNDIALS::nvecserial
                       SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense blocksim_warnings)

@@ -100,10 +100,10 @@ int main(int argc, char** argv) {
   const blocksim::Model model(dc_motor::pi_loop());  // compile once, as a user re-running would
   const blocksim::SimOptions opt = options(0.5);
   const blocksim::Model tf_model(tf_pid_loop());
-  std::vector<double> t_engine, t_hand, t_engine_compile, t_tf;
+  std::vector<double> t_engine, t_hand, t_hand_kernels, t_engine_compile, t_tf;
   blocksim::Result rt;
   blocksim::Result r;
-  handwritten::Output h;
+  handwritten::Output h, hk;
   for (int i = 0; i < reps; ++i) {  // interleaved, so drifts of the machine hit both alike
     auto t0 = clock::now();
     r = blocksim::simulate(model, opt);
@@ -114,6 +114,9 @@ int main(int argc, char** argv) {
     auto t3 = clock::now();
     rt = blocksim::simulate(tf_model, opt);
     auto t4 = clock::now();
+    hk = handwritten::run_dc_motor(0.5, 1e-3, dc_motor::Params{}.kp, false, true);
+    auto t5 = clock::now();
+    t_hand_kernels.push_back(std::chrono::duration<double, std::micro>(t5 - t4).count());
     t_tf.push_back(std::chrono::duration<double, std::micro>(t4 - t3).count());
     t_engine.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     t_hand.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
@@ -135,15 +138,28 @@ int main(int argc, char** argv) {
       "  blocksim (compiled): median %9.1f us  (%ld steps, %ld RHS evaluations, %ld Jacobians: "
       "%s)\n",
       me, r.stats.steps, r.stats.rhs_evals, r.stats.jac_evals, r.jacobian.c_str());
+  const double mk = median(t_hand_kernels);
+  std::printf(
+      "  hand-written CVODE with the engine's SUNDIALS kernels: median %9.1f us  (%ld steps)\n", mk,
+      hk.steps);
   std::printf("  blocksim (build + compile + run): median %9.1f us\n", mc);
   std::printf("  ratio engine / hand-written: %.3f   (build+compile+run: %.3f)\n", me / mh,
               mc / mh);
+  // SUNDIALS as Debian ships it is built without optimisation; the engine brings its own
+  // kernels for CVODE's vector and dense-matrix work. Against the hand-written program given
+  // the same kernels, what remains is the engine's own overhead.
+  std::printf("  ratio engine / hand-written with the same kernels: %.3f\n", me / mk);
   // The step counts differ by a few per cent (the exact Jacobian and CVODE's difference
   // quotients differ in the last bits, which BDF's step control amplifies): per step, the
   // engine's own overhead shows without that noise.
-  std::printf("  per step: hand-written %.3f us, blocksim %.3f us, ratio %.3f\n", mh / h.steps,
-              me / r.stats.steps, (me / r.stats.steps) / (mh / h.steps));
+  std::printf(
+      "  per step: hand-written %.3f us (same kernels: %.3f us), blocksim %.3f us, ratio %.3f "
+      "(same kernels: %.3f)\n",
+      mh / h.steps, mk / hk.steps, me / r.stats.steps, (me / r.stats.steps) / (mh / h.steps),
+      (me / r.stats.steps) / (mk / hk.steps));
   std::printf("  max |angle difference| on the 1 ms grid: %.2e\n", max_diff);
+  std::printf("  hand-written with the engine's kernels gives the same results bitwise: %s\n",
+              hk.angle == h.angle && hk.steps == h.steps ? "yes" : "NO");
   const double mt = median(t_tf);
   std::printf("  TransferFunction + PID blocks: median %9.1f us  (%ld steps)  ratio %.3f\n", mt,
               rt.stats.steps, mt / mh);

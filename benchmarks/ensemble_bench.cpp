@@ -26,12 +26,14 @@ using bench::median;
 using bench::seconds_since;
 
 // The hand-written program: every case a fresh CVODE run; overshoot = peak - 1.
-std::vector<double> handwritten_ensemble(const std::vector<double>& kp, int threads) {
+// With engine_kernels, CVODE's kernels are the engine's (see handwritten_dc_motor.hpp).
+std::vector<double> handwritten_ensemble(const std::vector<double>& kp, int threads,
+                                         bool engine_kernels = false) {
   std::vector<double> overshoot(kp.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next.fetch_add(1)) < kp.size();)
-      overshoot[i] = handwritten::run_dc_motor(0.5, 1e-3, kp[i], true).peak - 1.0;
+      overshoot[i] = handwritten::run_dc_motor(0.5, 1e-3, kp[i], true, engine_kernels).peak - 1.0;
   };
   std::vector<std::thread> pool;
   for (int w = 0; w < threads; ++w) pool.emplace_back(work);
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
   spec.traces = {"motor.y"};
   for (int j = 0; j <= 500; ++j) spec.trace_times.push_back(1e-3 * j);
 
-  std::vector<double> t_ens1, t_ens2, t_hand1, t_hand2;
+  std::vector<double> t_ens1, t_ens2, t_hand1, t_hand2, t_hand_k;
   EnsembleResult r;
   std::vector<double> h;
   for (int k = 0; k < reps; ++k) {  // interleaved, so drifts of the machine hit all alike
@@ -79,6 +81,9 @@ int main(int argc, char** argv) {
     t0 = clock_type::now();
     h = handwritten_ensemble(kp, 2);
     t_hand2.push_back(seconds_since(t0));
+    t0 = clock_type::now();
+    handwritten_ensemble(kp, 1, true);
+    t_hand_k.push_back(seconds_since(t0));
   }
   double max_diff = 0;
   long steps = 0;
@@ -98,7 +103,10 @@ int main(int argc, char** argv) {
   std::printf("  blocksim ensemble, serial    : %8.3f s  (%ld ok, %.0f steps per case)\n", e1,
               static_cast<long>(r.count(CaseStatus::Ok)), static_cast<double>(steps) / n);
   std::printf("  blocksim ensemble, 2 threads : %8.3f s  (speed-up %.2f)\n", e2, e1 / e2);
+  const double hk = median(t_hand_k);
+  std::printf("  hand-written CVODE, serial, the engine's SUNDIALS kernels: %8.3f s\n", hk);
   std::printf("  ratio ensemble / hand-written: serial %.3f, 2 threads %.3f\n", e1 / h1, e2 / h2);
+  std::printf("  ratio ensemble / hand-written with the engine's kernels, serial: %.3f\n", e1 / hk);
   std::printf("  max |overshoot difference| between the two: %.2e\n", max_diff);
   return 0;
 }

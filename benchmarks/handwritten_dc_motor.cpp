@@ -9,6 +9,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sundials_kernels.hpp"
+
 namespace handwritten {
 namespace {
 
@@ -42,11 +44,12 @@ int speed(sunrealtype, N_Vector y, sunrealtype* g, void*) {
 
 Output run_dc_motor(double t_end, double dt) { return run_dc_motor(t_end, dt, 17.0, false); }
 
-Output run_dc_motor(double t_end, double dt, double kp, bool find_peak) {
+Output run_dc_motor(double t_end, double dt, double kp, bool find_peak, bool engine_kernels) {
   SUNContext ctx;
   check(SUNContext_Create(nullptr, &ctx));
   N_Vector y = N_VNew_Serial(4, ctx);
   N_VConst(0.0, y);
+  if (engine_kernels) blocksim::kernels::install(y);
   void* mem = CVodeCreate(CV_BDF, ctx);
   check(CVodeInit(mem, rhs, 0.0, y));
   check(CVodeSetUserData(mem, &kp));
@@ -58,6 +61,7 @@ Output run_dc_motor(double t_end, double dt, double kp, bool find_peak) {
   check(CVodeSStolerances(mem, 1e-6, 1e-9));
   SUNMatrix a = SUNDenseMatrix(4, 4, ctx);
   SUNLinearSolver ls = SUNLinSol_Dense(y, a, ctx);
+  if (engine_kernels) blocksim::kernels::install_dense(a, ls);
   check(CVodeSetLinearSolver(mem, ls, a));
   check(CVodeSetMaxNumSteps(mem, 100000));
 

@@ -4,7 +4,9 @@
 // a band linear solver (upper 0, lower 1) and the exact Jacobian on the same equations
 // x_i' = x_{i-1} - x_i. Prints the time to load the chain's JSON and compile it, the run time,
 // steps, RHS and Jacobian evaluations and peak memory of each, the ratio, and the growth
-// exponent of the run time from N = 1000 to 10000.
+// exponent of the run time from N = 1000 to 10000. "hand+k" is the hand-written program with
+// the engine's SUNDIALS kernels (core/src/sundials_kernels.hpp; Debian's SUNDIALS is built
+// without optimisation), "ratio.k" the engine against it: the engine's own overhead.
 //
 //   bench_lag_chain [repetitions]
 #include <cvode/cvode.h>
@@ -25,6 +27,7 @@
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/simulator.hpp"
+#include "sundials_kernels.hpp"
 #include "timing.hpp"
 
 namespace {
@@ -77,17 +80,19 @@ void check(int flag) {
   if (flag < 0) throw std::runtime_error("CVODE failed");
 }
 
-Hand handwritten(long n) {
+Hand handwritten(long n, bool engine_kernels) {
   SUNContext ctx;
   check(SUNContext_Create(nullptr, &ctx));
   N_Vector y = N_VNew_Serial(n, ctx);
   N_VConst(0.0, y);
+  if (engine_kernels) blocksim::kernels::install(y);
   void* mem = CVodeCreate(CV_BDF, ctx);
   check(CVodeInit(mem, rhs, 0.0, y));
   check(CVodeSetUserData(mem, &n));
   check(CVodeSStolerances(mem, 1e-6, 1e-9));
   SUNMatrix a = SUNBandMatrix(n, 0, 1, ctx);
   SUNLinearSolver ls = SUNLinSol_Band(y, a, ctx);
+  if (engine_kernels) blocksim::kernels::install_band(a, ls);
   check(CVodeSetLinearSolver(mem, ls, a));
   check(CVodeSetJacFn(mem, jacobian));
   check(CVodeSetMaxNumSteps(mem, 100000));
@@ -120,13 +125,13 @@ int main(int argc, char** argv) {
       "chain of N lags 1/(s+1), step input, t = [0, 10] s, 101 outputs, rtol 1e-6, "
       "atol 1e-9, median of %d; hand-written: band LU with the exact Jacobian\n",
       reps);
-  std::printf("%6s %8s %8s %7s %9s %9s %6s %6s %4s %6s %6s %4s %7s %7s  %s\n", "N", "load",
-              "compile", "mod.MiB", "blocksim", "hand", "ratio", "steps", "jac", "rhs", "h.stp",
-              "h.jac", "MiB", "h.MiB", "solver / jacobian");
+  std::printf("%6s %8s %8s %7s %9s %9s %6s %9s %7s %6s %4s %6s %6s %4s %7s %7s  %s\n", "N", "load",
+              "compile", "mod.MiB", "blocksim", "hand", "ratio", "hand+k", "ratio.k", "steps",
+              "jac", "rhs", "h.stp", "h.jac", "MiB", "h.MiB", "solver / jacobian");
   double t1000 = 0, t10000 = 0;
   for (int n : {10, 100, 1000, 10000}) {
     const std::string text = chain_json(n);
-    std::vector<double> tl, tc, te, th;
+    std::vector<double> tl, tc, te, th, thk;
     blocksim::Result r;
     Hand h;
     double peak = 0, model_mib = 0;
@@ -153,18 +158,23 @@ int main(int argc, char** argv) {
       peak = bench::peak_memory_mib() - base;
       hand_base = bench::reset_peak_memory();
       t0 = clock_type::now();
-      h = handwritten(n);
+      h = handwritten(n, false);
       th.push_back(seconds_since(t0));
+      t0 = clock_type::now();
+      const Hand hk = handwritten(n, true);
+      thk.push_back(seconds_since(t0));
+      if (hk.last != h.last || hk.steps != h.steps)
+        std::printf("  (the engine's kernels changed the hand-written result)\n");
     }
-    const double e = median(te), hw = median(th);
+    const double e = median(te), hw = median(th), hwk = median(thk);
     if (n == 1000) t1000 = e;
     if (n == 10000) t10000 = e;
     std::printf(
-        "%6d %7.4fs %7.4fs %7.1f %8.4fs %8.4fs %6.3f %6ld %4ld %6ld %6ld %4ld %7.1f %7.1f  %s / "
-        "%s\n",
-        n, median(tl), median(tc), model_mib, e, hw, e / hw, r.stats.steps, r.stats.jac_evals,
-        r.stats.rhs_evals, h.steps, h.jac, peak, h.peak_mib, r.linear_solver.c_str(),
-        r.jacobian.c_str());
+        "%6d %7.4fs %7.4fs %7.1f %8.4fs %8.4fs %6.3f %8.4fs %7.3f %6ld %4ld %6ld %6ld %4ld %7.1f "
+        "%7.1f  %s / %s\n",
+        n, median(tl), median(tc), model_mib, e, hw, e / hw, hwk, e / hwk, r.stats.steps,
+        r.stats.jac_evals, r.stats.rhs_evals, h.steps, h.jac, peak, h.peak_mib,
+        r.linear_solver.c_str(), r.jacobian.c_str());
     const double diff = std::fabs(r.column(o.log[0]).back() - h.last);
     if (diff > 1e-5) std::printf("  (last output differs by %.2e)\n", diff);
   }

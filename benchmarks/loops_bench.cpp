@@ -4,7 +4,9 @@
 // Jacobian is block-diagonal. Against a hand-written C++ program that calls CVODE directly on
 // the same 800 equations with the exact Jacobian, once with band LU (half-bandwidths 3) and
 // once with KLU; the ratio is to the faster. Prints time, steps, RHS and Jacobian evaluations
-// and peak memory of each.
+// and peak memory of each; and the band program again with the engine's SUNDIALS kernels
+// (core/src/sundials_kernels.hpp; Debian's SUNDIALS is built without optimisation), against
+// which the ratio is the engine's own overhead.
 //
 //   bench_loops [repetitions]
 #include <cvode/cvode.h>
@@ -25,6 +27,7 @@
 #include "blocksim/diagram.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/simulator.hpp"
+#include "sundials_kernels.hpp"
 #include "timing.hpp"
 
 namespace {
@@ -120,18 +123,20 @@ struct Hand {
   double peak_mib = 0;
 };
 
-Hand handwritten(bool sparse) {
+Hand handwritten(bool sparse, bool engine_kernels = false) {
   const int n = 4 * kLoops;
   SUNContext ctx;
   check(SUNContext_Create(nullptr, &ctx));
   N_Vector y = N_VNew_Serial(n, ctx);
   N_VConst(0.0, y);
+  if (engine_kernels) blocksim::kernels::install(y);
   void* mem = CVodeCreate(CV_BDF, ctx);
   check(CVodeInit(mem, rhs, 0.0, y));
   check(CVodeSStolerances(mem, 1e-6, 1e-9));
   SUNMatrix a =
       sparse ? SUNSparseMatrix(n, n, 10 * kLoops, CSC_MAT, ctx) : SUNBandMatrix(n, 3, 3, ctx);
   SUNLinearSolver ls = sparse ? SUNLinSol_KLU(y, a, ctx) : SUNLinSol_Band(y, a, ctx);
+  if (engine_kernels && !sparse) blocksim::kernels::install_band(a, ls);
   check(CVodeSetLinearSolver(mem, ls, a));
   check(CVodeSetJacFn(mem, sparse ? sparse_jacobian : band_jacobian));
   check(CVodeSetMaxNumSteps(mem, 100000));
@@ -170,9 +175,9 @@ int main(int argc, char** argv) {
   o.rtol = 1e-6;
   o.atol = 1e-9;
   for (int k = 0; k < kLoops; ++k) o.log.push_back("motor" + std::to_string(k) + ".y");
-  std::vector<double> te, tb, ts;
+  std::vector<double> te, tb, ts, tk;
   blocksim::Result r;
-  Hand hb, hs;
+  Hand hb, hs, hk;
   double peak = 0;
   for (int k = 0; k < reps; ++k) {  // interleaved, so drifts of the machine hit all alike
     double base = bench::reset_peak_memory();
@@ -188,6 +193,10 @@ int main(int argc, char** argv) {
     t0 = clock_type::now();
     hs = handwritten(true);
     ts.push_back(seconds_since(t0));
+    hand_base = bench::reset_peak_memory();
+    t0 = clock_type::now();
+    hk = handwritten(false, true);
+    tk.push_back(seconds_since(t0));
   }
   double diff = 0;
   for (int l = 0; l < kLoops; ++l) {
@@ -195,7 +204,8 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < col.size(); ++i)
       diff = std::max(diff, std::fabs(col[i] - hb.angles[i * kLoops + l]));
   }
-  const double e = median(te), b_ = median(tb), s_ = median(ts), best = std::min(b_, s_);
+  const double e = median(te), b_ = median(tb), s_ = median(ts), k_ = median(tk),
+               best = std::min(b_, s_);
   std::printf(
       "%d DC-motor PI loops side by side (%d states), t = [0, 0.5] s, 501 outputs of %d angles, "
       "rtol 1e-6, atol 1e-9, median of %d\n",
@@ -208,7 +218,11 @@ int main(int argc, char** argv) {
               b_, hb.steps, hb.jac, hb.rhs, hb.peak_mib);
   std::printf("  %-22s %8.4f s  %6ld steps %5ld jac %7ld rhs  %6.1f MiB\n", "hand-written, KLU", s_,
               hs.steps, hs.jac, hs.rhs, hs.peak_mib);
+  std::printf("  %-22s %8.4f s  %6ld steps (same results bitwise: %s)\n",
+              "hand-written, band, engine's kernels", k_, hk.steps,
+              hk.angles == hb.angles && hk.steps == hb.steps ? "yes" : "NO");
   std::printf("  ratio blocksim / faster hand-written: %.3f\n", e / best);
+  std::printf("  ratio blocksim / hand-written band with the engine's kernels: %.3f\n", e / k_);
   std::printf("  (MiB: resident memory the run added at its peak, results included)\n");
   std::printf("  max |angle difference| (blocksim - hand-written band): %.2e\n", diff);
   return 0;

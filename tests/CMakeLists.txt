@@ -7,6 +7,12 @@ add_executable(blocksim_tests ${BLOCKSIM_TEST_SOURCES})
 target_link_libraries(blocksim_tests PRIVATE blocksim blocksim_blocks blocksim_design blocksim_ensemble GTest::gtest_main blocksim_warnings)
 target_compile_definitions(blocksim_tests PRIVATE BLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(blocksim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/examples)
+# The SUNDIALS kernels test compares the engine's kernels (exported by libblocksim, declared in
+# core/src) with SUNDIALS' own.
+target_include_directories(blocksim_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_link_libraries(blocksim_tests PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial
+                      SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixband
+                      SUNDIALS::sunlinsolband)
 # The HDF5 result test reads the files back with the C API (headers for that file only).
 if(BLOCKSIM_WITH_HDF5)
   target_link_libraries(blocksim_tests PRIVATE ${BLOCKSIM_HDF5_LIBRARIES})
