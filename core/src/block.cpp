@@ -60,6 +60,20 @@ std::vector<Partial> Block::jacobian_pattern() const {
   return all;
 }
 
+long long Block::jacobian_pattern_size() const {
+  if (declares_pattern_) return static_cast<long long>(partials_.size());
+  long long input_elements = 0;
+  for (const auto& in : inputs_) input_elements += in.width;
+  const long long nx = num_states();
+  long long n = nx * (nx + input_elements);
+  for (const auto& out : outputs_) {
+    long long feedthrough = nx;
+    for (int q : out.feedthrough) feedthrough += inputs_[q].width;
+    n += out.width * feedthrough;
+  }
+  return n;
+}
+
 int Block::declare_partial(Of of, Wrt wrt) {
   auto fail = [](const std::string& what) {
     throw DiagramError("declare_partial: " + what,

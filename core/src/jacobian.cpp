@@ -19,21 +19,20 @@ JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol, bo
   std::vector<char> relevant(nb, 0);
   for (int b : m.state_blocks()) relevant[b] = 1;
   for (const OutputEval& e : all_outputs ? m.schedule() : ev.rhs_schedule()) relevant[e.block] = 1;
-  std::vector<std::vector<Partial>> patterns(nb);
   partial_offset_.assign(nb, -1);
   partial_count_.assign(nb, 0);
   block_inputs_start_.assign(nb + 1, 0);
   int values = 0;
   for (std::size_t b = 0; b < nb; ++b) {
     const FlatBlock& fb = m.blocks()[b];
+    const auto& pattern = fb.pattern->entries;
     if (relevant[b]) {
-      patterns[b] = fb.block->jacobian_pattern();
-      if (fb.block->provides_partials() && !patterns[b].empty()) {
+      if (fb.block->provides_partials() && !pattern.empty()) {
         partial_offset_[b] = values;
-        partial_count_[b] = static_cast<int>(patterns[b].size());
+        partial_count_[b] = static_cast<int>(pattern.size());
         values += partial_count_[b];
         providers_.push_back(static_cast<int>(b));
-      } else if (!patterns[b].empty()) {
+      } else if (!pattern.empty()) {
         ++numeric_blocks_;
         for (std::size_t q = 0; q < fb.block->inputs().size(); ++q)
           if (fb.slots.input_connected[q])
@@ -47,14 +46,9 @@ JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol, bo
   constant_ = numeric_blocks_ == 0 && std::all_of(providers_.begin(), providers_.end(), [&](int b) {
                 return m.blocks()[b].block->linear();
               });
-  std::vector<PortEntries> by_port(nb);
-  for (std::size_t b = 0; b < nb; ++b)
-    if (!patterns[b].empty())
-      by_port[b] =
-          group_by_port(patterns[b], static_cast<int>(m.blocks()[b].block->outputs().size()));
-  build_segments(patterns, by_port);
+  build_segments();
   build_loops();
-  build_pattern(patterns, by_port);
+  build_pattern();
 
   std::vector<int> colour = colour_columns(pattern_, num_colours_);
   colour_start_.assign(static_cast<std::size_t>(num_colours_) + 1, 0);
@@ -87,19 +81,19 @@ int JacobianAssembler::source_index(const FlatBlock& fb, int wrt_port, int wrt_i
 
 // Segments in evaluation order (the outputs the derivatives read, then every block's
 // derivatives), each providing block's entries as terms.
-void JacobianAssembler::build_segments(const std::vector<std::vector<Partial>>& patterns,
-                                       const std::vector<PortEntries>& by_port) {
+void JacobianAssembler::build_segments() {
   const Model& m = ev_.model();
   auto add = [&](int b, int port, int dst, int size, int loop) {
     const FlatBlock& fb = m.blocks()[b];
-    Segment s{b,   port, partial_offset_[b] < 0 && !patterns[b].empty(),
+    const BlockPattern& pat = *fb.pattern;
+    Segment s{b,   port, partial_offset_[b] < 0 && !pat.entries.empty(),
               dst, size, static_cast<int>(terms_.size()),
               0};
     s.loop = loop;
-    if (!s.numeric && !patterns[b].empty())
-      for (int i = by_port[b].first(port); i < by_port[b].last(port); ++i) {
-        const int e = by_port[b].entry(i);
-        const Partial& p = patterns[b][e];
+    if (!s.numeric && !pat.entries.empty())
+      for (int i = pat.first(port); i < pat.last(port); ++i) {
+        const int e = pat.entry(i);
+        const Partial& p = pat.entries[e];
         const int src = source_index(fb, p.wrt_port, p.wrt_index);
         if (src >= 0) terms_.push_back({dst + p.of_index, src, partial_offset_[b] + e});
       }
@@ -139,8 +133,7 @@ void JacobianAssembler::build_loops() {
 
 // The states each output element depends on, along the evaluation order (a stamp per row
 // removes duplicates), then the same for each derivative: the rows of df/dx.
-void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& patterns,
-                                      const std::vector<PortEntries>& by_port) {
+void JacobianAssembler::build_pattern() {
   const Model& m = ev_.model();
   std::vector<int> dep_begin(static_cast<std::size_t>(signal_size_), 0), dep_end(dep_begin);
   std::vector<int> deps;  // the sets of every output element, back to back
@@ -173,11 +166,12 @@ void JacobianAssembler::build_pattern(const std::vector<std::vector<Partial>>& p
       open_loop = s.group;
     }
     const FlatBlock& fb = m.blocks()[s.block];
-    const auto& pat = patterns[s.block];
+    const BlockPattern& grouped = *fb.pattern;
+    const auto& pat = grouped.entries;
     order.clear();  // this segment's entries by row
     if (!pat.empty())
-      for (int i = by_port[s.block].first(s.port); i < by_port[s.block].last(s.port); ++i)
-        order.push_back(by_port[s.block].entry(i));
+      for (int i = grouped.first(s.port); i < grouped.last(s.port); ++i)
+        order.push_back(grouped.entry(i));
     std::size_t e = 0;
     for (int k = 0; k < s.size; ++k, ++row_id) {
       const int begin = static_cast<int>(deps.size());

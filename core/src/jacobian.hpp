@@ -95,10 +95,8 @@ class JacobianAssembler {
     Eigen::VectorXd b, dv;
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   };
-  void build_segments(const std::vector<std::vector<Partial>>& patterns,
-                      const std::vector<PortEntries>& by_port);
-  void build_pattern(const std::vector<std::vector<Partial>>& patterns,
-                     const std::vector<PortEntries>& by_port);
+  void build_segments();
+  void build_pattern();
   void build_loops();
   int evaluate_now(double t, const double* x, const double* fx, double* values);
   bool run_segments();  // false: a value is not finite (noted)

@@ -4,25 +4,6 @@
 
 namespace blocksim::sim {
 
-PortEntries group_by_port(const std::vector<Partial>& pattern, int outputs) {
-  PortEntries g;
-  g.begin.assign(static_cast<std::size_t>(outputs) + 2, 0);
-  for (const Partial& p : pattern) ++g.begin[p.of_port + 2];  // counts, shifted by one
-  for (int k = 1; k < outputs + 2; ++k) g.begin[k] += g.begin[k - 1];
-  const auto before = [](const Partial& a, const Partial& b) {
-    return a.of_port != b.of_port ? a.of_port < b.of_port : a.of_index < b.of_index;
-  };
-  if (std::is_sorted(pattern.begin(), pattern.end(), before)) return g;  // the usual case
-  g.order.resize(pattern.size());
-  std::vector<int> next(g.begin.begin(), g.begin.end() - 1);
-  for (std::size_t e = 0; e < pattern.size(); ++e)
-    g.order[next[pattern[e].of_port + 1]++] = static_cast<int>(e);
-  const auto by_row = [&](int a, int b) { return pattern[a].of_index < pattern[b].of_index; };
-  for (int k = 0; k <= outputs; ++k)  // by row, entries of one row in declaration order
-    std::stable_sort(g.order.begin() + g.begin[k], g.order.begin() + g.begin[k + 1], by_row);
-  return g;
-}
-
 CscPattern pattern_from_rows(int n, const std::vector<int>& row_start,
                              const std::vector<int>& cols) {
   CscPattern p;

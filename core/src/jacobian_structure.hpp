@@ -9,18 +9,6 @@
 
 namespace blocksim::sim {
 
-// A block's pattern entries grouped by the port they belong to (derivatives first, then output
-// 0, 1, ...), by row within a port, found once per block: scanning the whole pattern for each
-// port costs ports x entries (a Demux has up to 1024 ports and 10^6 entries).
-struct PortEntries {
-  std::vector<int> begin;  // port p's entries: positions begin[p + 1] .. begin[p + 2] - 1
-  std::vector<int> order;  // the entry at each position; empty when the pattern is in order
-  int first(int port) const { return begin[port + 1]; }
-  int last(int port) const { return begin[port + 2]; }
-  int entry(int position) const { return order.empty() ? position : order[position]; }
-};
-PortEntries group_by_port(const std::vector<Partial>& pattern, int outputs);
-
 // An n x n pattern in compressed sparse columns: the rows of column j are
 // row[col_start[j] .. col_start[j + 1]), ascending.
 struct CscPattern {

@@ -377,6 +377,41 @@ void check_model_size(const std::vector<FlatBlock>& blocks) {
                        "reduce the widths or the number of blocks");
 }
 
+// The block's pattern, grouped by port; refused beyond kMaxBlockElements before it is built
+// (a block that declares no pattern is taken to be dense: a wide one would exhaust memory).
+std::shared_ptr<const BlockPattern> pattern_of(const FlatBlock& fb) {
+  const Block& blk = *fb.block;
+  const long long size = blk.jacobian_pattern_size();
+  if (size > kMaxBlockElements)
+    throw DiagramError(
+        describe_block(fb.path, fb.type) + ": its Jacobian pattern would have " +
+            std::to_string(size) + " entries, more than " + std::to_string(kMaxBlockElements) +
+            (blk.declares_pattern() ? ""
+                                    : " (it declares no partial derivatives, so every output and "
+                                      "derivative is taken to depend on every input and state)"),
+        "declare the block's partials (declare_partial, docs/custom-blocks.md), "
+        "or split it into narrower blocks");
+  auto g = std::make_shared<BlockPattern>();
+  g->entries = blk.jacobian_pattern();
+  const std::vector<Partial>& entries = g->entries;
+  const int outputs = static_cast<int>(blk.outputs().size());
+  g->begin.assign(static_cast<std::size_t>(outputs) + 2, 0);
+  for (const Partial& p : entries) ++g->begin[p.of_port + 2];  // counts, shifted by one
+  for (int k = 1; k < outputs + 2; ++k) g->begin[k] += g->begin[k - 1];
+  const auto before = [](const Partial& a, const Partial& b) {
+    return a.of_port != b.of_port ? a.of_port < b.of_port : a.of_index < b.of_index;
+  };
+  if (std::is_sorted(entries.begin(), entries.end(), before)) return g;  // the usual case
+  g->order.resize(entries.size());
+  std::vector<int> next(g->begin.begin(), g->begin.end() - 1);
+  for (std::size_t e = 0; e < entries.size(); ++e)
+    g->order[next[entries[e].of_port + 1]++] = static_cast<int>(e);
+  const auto by_row = [&](int a, int b) { return entries[a].of_index < entries[b].of_index; };
+  for (int k = 0; k <= outputs; ++k)  // by row, entries of one row in declaration order
+    std::stable_sort(g->order.begin() + g->begin[k], g->order.begin() + g->begin[k + 1], by_row);
+  return g;
+}
+
 // FNV-1a over the structure a snapshot must fit (blocksim/snapshot.hpp).
 struct Fnv {
   std::uint64_t h = 1469598103934665603ull;
@@ -418,6 +453,7 @@ Model::Model(const Diagram& diagram, const ModelOptions& options) {
   Flattener f(diagram);
   blocks_ = std::move(f.blocks);
   check_model_size(blocks_);
+  for (FlatBlock& fb : blocks_) fb.pattern = pattern_of(fb);
   fingerprint_ = fingerprint_of(blocks_);
   const int nb = static_cast<int>(blocks_.size());
 
@@ -476,6 +512,14 @@ Model::Model(const Diagram& diagram, const ModelOptions& options) {
     if (blk.num_states() > 0) state_blocks_.push_back(b);
     if (!blk.zero_crossings().empty()) zc_blocks_.push_back(b);
     if (blk.wants_step_hook()) hook_blocks_.push_back(b);
+  }
+  // The slots copied together: their offset arrays then sit side by side in memory, which a
+  // large model's evaluation walks in block order (built above, they are spread among the
+  // names and signals allocated in between). Runs read them in place.
+  {
+    std::vector<BlockSlots> compact(blocks_.size());
+    for (std::size_t b = 0; b < blocks_.size(); ++b) compact[b] = blocks_[b].slots;
+    for (std::size_t b = 0; b < blocks_.size(); ++b) blocks_[b].slots = std::move(compact[b]);
   }
 
   // Port-level dependency graph: node (A, r) -> (B, p) when B's output p feeds through from an
@@ -632,8 +676,11 @@ std::shared_ptr<const Model> Model::with_blocks(
         !same_interface(*blocks_[static_cast<std::size_t>(index)].block, *block))
       return nullptr;
   auto copy = std::make_shared<Model>(*this);
-  for (const auto& [index, block] : replacements)
-    copy->blocks_[static_cast<std::size_t>(index)].block = block;
+  for (const auto& [index, block] : replacements) {
+    FlatBlock& fb = copy->blocks_[static_cast<std::size_t>(index)];
+    fb.block = block;
+    fb.pattern = pattern_of(fb);
+  }
   return copy;
 }
 

@@ -26,12 +26,8 @@ ModelEval::ModelEval(const Model& m) : model_(m) {
   frame.xd = xd.data();
   frame.signals = signals.data();
   frame.work = work_.data();
-  // The blocks' slots copied together: their offset arrays then sit side by side in memory,
-  // which a large model's evaluation walks in order (the model's own copies are spread among
-  // the names and blocks it holds).
-  slots_.reserve(m.blocks().size());
-  for (const auto& fb : m.blocks()) slots_.push_back(fb.slots);
-  for (const auto& s : slots_) contexts_.emplace_back(&frame, &s);
+  contexts_.reserve(m.blocks().size());
+  for (const auto& fb : m.blocks()) contexts_.emplace_back(&frame, &fb.slots);
   for (const OutputEval& e : m.schedule()) {
     const FlatBlock& fb = m.blocks()[e.block];
     eval_.push_back({fb.block.get(), &contexts_[e.block], e.port,
@@ -153,25 +149,25 @@ std::vector<int> ModelEval::evaluation_order() const {
 void ModelEval::build_linear_terms() {
   frame.x = x.data();
   const auto nb = model_.blocks().size();
-  std::vector<std::vector<Partial>> patterns(nb);
-  std::vector<std::vector<double>> values(nb);
-  std::vector<PortEntries> by_port(nb);
+  // Each linear block's partial values, at its offset in one buffer (-1: not yet computed).
+  std::vector<int> value_offset(nb, -1);
+  std::vector<double> values;
   auto prepare = [&](int b) {
-    if (!by_port[b].begin.empty()) return;
+    if (value_offset[b] >= 0) return;
     const FlatBlock& fb = model_.blocks()[b];
-    patterns[b] = fb.block->jacobian_pattern();
-    values[b].assign(patterns[b].size(), 0.0);
-    guarded(b, [&] { fb.block->calc_partials(contexts_[b], values[b].data()); });
-    by_port[b] = group_by_port(patterns[b], static_cast<int>(fb.block->outputs().size()));
+    value_offset[b] = static_cast<int>(values.size());
+    values.resize(values.size() + fb.pattern->entries.size(), 0.0);
+    guarded(b, [&] { fb.block->calc_partials(contexts_[b], values.data() + value_offset[b]); });
   };
   auto add_terms = [&](int b, int port, bool& linear, int& begin, int& end) {
     prepare(b);
     linear = true;
     const FlatBlock& fb = model_.blocks()[b];
+    const BlockPattern& pat = *fb.pattern;
     begin = static_cast<int>(lin_.size());
-    for (int i = by_port[b].first(port); i < by_port[b].last(port); ++i) {
-      const int e = by_port[b].entry(i);
-      const Partial& p = patterns[b][e];
+    for (int i = pat.first(port); i < pat.last(port); ++i) {
+      const int e = pat.entry(i);
+      const Partial& p = pat.entries[e];
       int src;
       if (p.wrt_port < 0) {
         src = -(fb.slots.x_offset + p.wrt_index) - 1;
@@ -179,7 +175,7 @@ void ModelEval::build_linear_terms() {
         if (!fb.slots.input_connected[p.wrt_port]) continue;
         src = fb.slots.input_offsets[p.wrt_port] + p.wrt_index;
       }
-      lin_.push_back({p.of_index, src, values[b][e]});  // by row: group_by_port's order
+      lin_.push_back({p.of_index, src, values[value_offset[b] + e]});  // by row: the grouping's
     }
     end = static_cast<int>(lin_.size());
   };

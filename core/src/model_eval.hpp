@@ -107,7 +107,9 @@ class ModelEval {
   void eval_zero_crossings(double* g);
 
   // For an event handler of block b: may change the states and sets `changed`.
-  EventContext event_context(int b) { return EventContext(&frame, &slots_[b], &changed); }
+  EventContext event_context(int b) {
+    return EventContext(&frame, &model_.blocks()[b].slots, &changed);
+  }
   const Context& context(int b) const { return contexts_[b]; }
   Work& work(int b) const { return *work_[b]; }
   Work* work_or_null(int b) const { return work_[b]; }
@@ -294,7 +296,6 @@ class ModelEval {
   const Model& model_;
   std::vector<std::unique_ptr<Work>> owned_work_;
   std::vector<Work*> work_;
-  std::vector<BlockSlots> slots_;  // copies of the model's, contiguous
   std::vector<Context> contexts_;
   std::vector<EvalStep> eval_, rhs_eval_, root_eval_;  // all, for the RHS, for the roots
   std::vector<EvalStep> accept_eval_;                  // select_accepted()

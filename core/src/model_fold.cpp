@@ -53,7 +53,7 @@ void ModelEval::fold_linear_rhs() {
   // Signal elements a non-linear block on the RHS path reads: they must be in the buffer.
   std::vector<char> kept(nsig, 0);
   auto keep_inputs = [&](int b) {
-    const BlockSlots& s = slots_[b];
+    const BlockSlots& s = model_.blocks()[b].slots;
     for (std::size_t q = 0; q < s.input_offsets.size(); ++q)
       if (s.input_connected[q])
         std::fill_n(kept.begin() + s.input_offsets[q], s.input_widths[q], 1);

@@ -175,5 +175,59 @@ TEST(SizeLimits, ADenseNewtonMatrixBeyondTheLimitIsRefusedBeforeTheSolverStarts)
   EXPECT_NEAR(r.series.at(0).data.back(), std::exp(-0.1), 1e-5);
 }
 
+// y = f(u) of width 5000 that declares no partials: taken to be dense, 2.5e7 entries.
+class WideOpaque : public Block {
+ public:
+  WideOpaque() {
+    add_input("u", 5000);
+    add_output("y", 5000);
+  }
+  void calc_output(const Context&, int, double* y) const override { y[0] = 0; }
+};
+
+// Two states, inputs of widths 3 and 2, an output of 4 through input 0 and one of 1 through
+// none, no declared partials.
+class SmallOpaque : public Block {
+ public:
+  SmallOpaque() {
+    add_input("a", 3);
+    add_input("b", 2);
+    add_output("y", 4, Feedthrough::inputs({0}));
+    add_output("z", 1, Feedthrough::none());
+    add_states({0.0, 0.0});
+  }
+  void calc_output(const Context&, int, double* y) const override { y[0] = 0; }
+  void calc_derivatives(const Context&, double* dx) const override { dx[0] = dx[1] = 0; }
+};
+
+TEST(SizeLimits, ADenseDefaultPatternBeyondTheLimitIsRefusedAtCompileNamingTheBlock) {
+  // Before: its Jacobian pattern (2.5e7 entries, 400 MB) was built by every run; a wider block
+  // exhausted memory. The count comes first now, without building it.
+  const WideOpaque probe;
+  EXPECT_EQ(probe.jacobian_pattern_size(), 25'000'000);
+  Diagram d;
+  d.add_block("src", std::make_shared<WideSource>(5000), "WideSource");
+  d.add_block("f", std::make_shared<WideOpaque>(), "WideOpaque");
+  d.connect("src.y", "f.u");
+  try {
+    const Model m(d);
+    FAIL() << "expected a DiagramError";
+  } catch (const DiagramError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("block \"f\" (type WideOpaque): its Jacobian pattern would have 25000000 "
+                     "entries, more than 10000000 (it declares no partial derivatives"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(e.hint().find("declare_partial"), std::string::npos) << e.hint();
+  }
+  // The count agrees with the pattern built, declared or dense by default.
+  const SmallOpaque opaque;
+  EXPECT_EQ(opaque.jacobian_pattern_size(), 2 * (2 + 5) + 4 * (2 + 3) + 1 * 2);
+  EXPECT_EQ(opaque.jacobian_pattern_size(),
+            static_cast<long long>(opaque.jacobian_pattern().size()));
+  const WideSum sum(3, 4);
+  EXPECT_EQ(sum.jacobian_pattern_size(), static_cast<long long>(sum.jacobian_pattern().size()));
+}
+
 }  // namespace
 }  // namespace blocksim

@@ -116,6 +116,9 @@ class Block {
   // derivative on every state and input element, every output element on every state and every
   // element of its feedthrough inputs). The engine composes these into the model's sparsity.
   std::vector<Partial> jacobian_pattern() const;
+  // Its number of entries, counted without building it (a block that declares no pattern has
+  // as many as its states times states and inputs, plus its outputs times their feedthrough).
+  long long jacobian_pattern_size() const;
   bool declares_pattern() const { return declares_pattern_; }
   // Port widths (inputs and outputs), states, discrete states, zero crossings and declared
   // partials together: what the block's declarations cost, at most kMaxBlockElements.

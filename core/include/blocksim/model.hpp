@@ -20,12 +20,27 @@ namespace blocksim {
 
 class Diagram;
 
+// A block's Jacobian pattern (Block::jacobian_pattern()) with its entries grouped by the port
+// they belong to (derivatives first, then output 0, 1, ...; by row within a port). Built once
+// at compile and shared by every run: the evaluation of linear blocks and the Jacobian
+// assembly walk it port by port (scanning the whole pattern for each port would cost ports x
+// entries: a Demux has up to 1024 ports and 10^6 entries).
+struct BlockPattern {
+  std::vector<Partial> entries;
+  std::vector<int> begin;  // port p's entries: positions begin[p + 1] .. begin[p + 2] - 1
+  std::vector<int> order;  // the entry at each position; empty when the entries are in order
+  int first(int port) const { return begin[static_cast<std::size_t>(port + 1)]; }
+  int last(int port) const { return begin[static_cast<std::size_t>(port + 2)]; }
+  int entry(int position) const { return order.empty() ? position : order[position]; }
+};
+
 struct FlatBlock {
   std::string path;  // "pid" or "loop/pid" inside subsystems
   std::string type;
   std::shared_ptr<const Block> block;
   BlockSlots slots;
   int zc_offset = 0;  // first zero crossing in the model's zero-crossing vector
+  std::shared_ptr<const BlockPattern> pattern;  // of `block`, set at compile
 };
 
 struct SignalInfo {
