@@ -24,11 +24,20 @@ std::string fmt_time(double t);  // never "nan": "an undefined time"
 std::string fmt_num(double x, int precision = 6);
 std::string fmt_count(double n);  // exact below a million, else three digits (1e13 samples)
 
-// True when no value is NaN or infinite (x * 0 is NaN exactly for those; the loop vectorises).
+// True when no value is NaN or infinite (x * 0 is NaN exactly for those, and a NaN survives
+// any sum). Four independent sums: one would be a chain of dependent additions, which the
+// compiler may not reorder, at one element per add latency.
 inline bool all_finite(const double* v, int n) {
-  double acc = 0.0;
-  for (int i = 0; i < n; ++i) acc += v[i] * 0.0;
-  return acc == 0.0;
+  double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    a0 += v[i] * 0.0;
+    a1 += v[i + 1] * 0.0;
+    a2 += v[i + 2] * 0.0;
+    a3 += v[i + 3] * 0.0;
+  }
+  for (; i < n; ++i) a0 += v[i] * 0.0;
+  return (a0 + a1) + (a2 + a3) == 0.0;
 }
 
 // The first non-finite value since the last accepted step: the root cause, not the states
