@@ -18,7 +18,9 @@
 #include "blocksim/registry.hpp"
 
 // Bumped whenever Block, Context, Registry or the parameter tables change layout or virtuals.
-#define BLOCKSIM_PLUGIN_ABI 1
+// 2: Block gained the partials' declarations, linear(), the time-event flag and the element
+// count after 1 (which nothing bumped then: a plugin built against 1 would have been accepted).
+#define BLOCKSIM_PLUGIN_ABI 2
 
 #define BLOCKSIM_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))
 
