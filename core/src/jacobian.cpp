@@ -3,104 +3,44 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <string>
 
+#include "run_cache.hpp"
+
 namespace blocksim::sim {
 
-JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol, bool all_outputs)
-    : ev_(ev), rtol_(rtol), atol_(atol), all_outputs_(all_outputs) {
-  const Model& m = ev.model();
-  n_ = m.num_states();
-  signal_size_ = static_cast<int>(ev.signals.size());
-  const auto nb = m.blocks().size();
+namespace {
 
-  // The blocks the derivatives read: those with states and those whose outputs they read.
-  std::vector<char> relevant(nb, 0);
-  for (int b : m.state_blocks()) relevant[b] = 1;
-  for (const OutputEval& e : all_outputs ? m.schedule() : ev.rhs_schedule()) relevant[e.block] = 1;
-  partial_offset_.assign(nb, -1);
-  partial_count_.assign(nb, 0);
-  block_inputs_start_.assign(nb + 1, 0);
-  int values = 0;
-  for (std::size_t b = 0; b < nb; ++b) {
-    const FlatBlock& fb = m.blocks()[b];
-    const auto& pattern = fb.pattern->entries;
-    if (relevant[b]) {
-      if (fb.block->provides_partials() && !pattern.empty()) {
-        partial_offset_[b] = values;
-        partial_count_[b] = static_cast<int>(pattern.size());
-        values += partial_count_[b];
-        providers_.push_back(static_cast<int>(b));
-      } else if (!pattern.empty()) {
-        ++numeric_blocks_;
-        for (std::size_t q = 0; q < fb.block->inputs().size(); ++q)
-          if (fb.slots.input_connected[q])
-            for (int k = 0; k < fb.slots.input_widths[q]; ++k)
-              block_inputs_.push_back(fb.slots.input_offsets[q] + k);
-      }
-    }
-    block_inputs_start_[b + 1] = static_cast<int>(block_inputs_.size());
-  }
-  partials_.assign(static_cast<std::size_t>(std::max(values, 1)), 0.0);
-  constant_ = numeric_blocks_ == 0 && std::all_of(providers_.begin(), providers_.end(), [&](int b) {
-                return m.blocks()[b].block->linear();
-              });
-  build_segments();
-  build_loops();
-  build_pattern();
-
-  std::vector<int> colour = colour_columns(pattern_, num_colours_);
-  colour_start_.assign(static_cast<std::size_t>(num_colours_) + 1, 0);
-  for (int c : colour) ++colour_start_[c + 1];
-  for (int c = 0; c < num_colours_; ++c) colour_start_[c + 1] += colour_start_[c];
-  colour_columns_.resize(colour.size());
-  std::vector<int> next(colour_start_.begin(), colour_start_.end() - 1);
-  for (int j = 0; j < n_; ++j) colour_columns_[next[colour[j]]++] = j;
-
-  x_.assign(static_cast<std::size_t>(n_), 0.0);
-  fx_.assign(static_cast<std::size_t>(n_), 0.0);
-  tangent_.assign(static_cast<std::size_t>(signal_size_ + n_), 0.0);
-  dtangent_.assign(static_cast<std::size_t>(n_), 0.0);
-  int widest = 1, most_inputs = 1;
-  for (const Segment& s : segments_) widest = std::max(widest, s.size);
-  for (std::size_t b = 0; b < nb; ++b) {
-    const int k = block_inputs_start_[b + 1] - block_inputs_start_[b];
-    most_inputs = std::max(most_inputs, k + m.blocks()[b].block->num_states());
-  }
-  scratch_.assign(static_cast<std::size_t>(widest), 0.0);
-  scratch_minus_.assign(static_cast<std::size_t>(widest), 0.0);
-  saved_.assign(static_cast<std::size_t>(most_inputs), 0.0);
-}
-
-int JacobianAssembler::source_index(const FlatBlock& fb, int wrt_port, int wrt_index) const {
-  if (wrt_port < 0) return signal_size_ + fb.slots.x_offset + wrt_index;
+int source_index(const FlatBlock& fb, int wrt_port, int wrt_index, int signal_size) {  // -1: none
+  if (wrt_port < 0) return signal_size + fb.slots.x_offset + wrt_index;
   if (!fb.slots.input_connected[wrt_port]) return -1;  // reads zeros
   return fb.slots.input_offsets[wrt_port] + wrt_index;
 }
 
 // Segments in evaluation order (the outputs the derivatives read, then every block's
 // derivatives), each providing block's entries as terms.
-void JacobianAssembler::build_segments() {
-  const Model& m = ev_.model();
+void build_segments(const ModelEval& ev, bool all_outputs, JacobianStructure& st) {
+  const Model& m = ev.model();
   auto add = [&](int b, int port, int dst, int size, int loop) {
     const FlatBlock& fb = m.blocks()[b];
     const BlockPattern& pat = *fb.pattern;
-    Segment s{b,   port, partial_offset_[b] < 0 && !pat.entries.empty(),
-              dst, size, static_cast<int>(terms_.size()),
-              0};
+    JacobianStructure::Segment s{b,   port, st.partial_offset[b] < 0 && !pat.entries.empty(),
+                                 dst, size, static_cast<int>(st.terms.size()),
+                                 0};
     s.loop = loop;
     if (!s.numeric && !pat.entries.empty())
       for (int i = pat.first(port); i < pat.last(port); ++i) {
         const int e = pat.entry(i);
         const Partial& p = pat.entries[e];
-        const int src = source_index(fb, p.wrt_port, p.wrt_index);
-        if (src >= 0) terms_.push_back({dst + p.of_index, src, partial_offset_[b] + e});
+        const int src = source_index(fb, p.wrt_port, p.wrt_index, st.signal_size);
+        if (src >= 0) st.terms.push_back({dst + p.of_index, src, st.partial_offset[b] + e});
       }
-    s.term_end = static_cast<int>(terms_.size());
-    segments_.push_back(s);
+    s.term_end = static_cast<int>(st.terms.size());
+    st.segments.push_back(s);
   };
-  for (const OutputEval& e : all_outputs_ ? m.schedule() : ev_.rhs_schedule()) {
+  for (const OutputEval& e : all_outputs ? m.schedule() : ev.rhs_schedule()) {
     const FlatBlock& fb = m.blocks()[e.block];
     add(e.block, e.port, fb.slots.output_offsets[e.port], fb.block->outputs()[e.port].width,
         e.loop);
@@ -110,40 +50,33 @@ void JacobianAssembler::build_segments() {
 }
 
 // Each loop's run of segments (consecutive, as in the schedule) and its torn elements.
-void JacobianAssembler::build_loops() {
-  const Model& m = ev_.model();
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
-    const int loop = segments_[i].loop;
-    if (loop < 0 || (i > 0 && segments_[i - 1].loop == loop)) continue;
-    LoopTangents g;
+void build_loops(const Model& m, JacobianStructure& st) {
+  for (std::size_t i = 0; i < st.segments.size(); ++i) {
+    const int loop = st.segments[i].loop;
+    if (loop < 0 || (i > 0 && st.segments[i - 1].loop == loop)) continue;
+    JacobianStructure::Loop g;
     g.begin = static_cast<int>(i);
     g.end = g.begin;
-    while (g.end < static_cast<int>(segments_.size()) && segments_[g.end].loop == loop) ++g.end;
+    while (g.end < static_cast<int>(st.segments.size()) && st.segments[g.end].loop == loop) ++g.end;
     for (int t : m.loops()[loop].tears)
       for (int k = 0; k < m.signals()[t].width; ++k) g.tears.push_back(m.signals()[t].offset + k);
-    const auto n = static_cast<Eigen::Index>(g.tears.size());
-    g.a.resize(n, n);
-    g.b.resize(n);
-    g.dv.resize(n);
-    g.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(n);
-    segments_[i].group = static_cast<int>(groups_.size());
-    groups_.push_back(std::move(g));
+    st.segments[i].group = static_cast<int>(st.loops.size());
+    st.loops.push_back(std::move(g));
   }
 }
 
 // The states each output element depends on, along the evaluation order (a stamp per row
 // removes duplicates), then the same for each derivative: the rows of df/dx.
-void JacobianAssembler::build_pattern() {
-  const Model& m = ev_.model();
-  std::vector<int> dep_begin(static_cast<std::size_t>(signal_size_), 0), dep_end(dep_begin);
+void build_pattern(const Model& m, JacobianStructure& st) {
+  std::vector<int> dep_begin(static_cast<std::size_t>(st.signal_size), 0), dep_end(dep_begin);
   std::vector<int> deps;  // the sets of every output element, back to back
-  std::vector<int> stamp(static_cast<std::size_t>(n_), -1);
-  std::vector<int> row_begin(static_cast<std::size_t>(n_), 0), row_end(row_begin);
+  std::vector<int> stamp(static_cast<std::size_t>(st.n), -1);
+  std::vector<int> row_begin(static_cast<std::size_t>(st.n), 0), row_end(row_begin);
   int row_id = 0;
   std::vector<int> order;
   // A loop's outputs each depend on everything the loop reads: the union of its rows (whose
   // sources inside the loop were not all known when they were formed) replaces each of them.
-  auto merge_loop = [&](const LoopTangents& g, int first_dep) {
+  auto merge_loop = [&](const JacobianStructure::Loop& g, int first_dep) {
     const int begin = static_cast<int>(deps.size());
     for (int c = first_dep; c < begin; ++c)
       if (stamp[deps[c]] != row_id) {
@@ -153,14 +86,14 @@ void JacobianAssembler::build_pattern() {
     ++row_id;
     const int end = static_cast<int>(deps.size());
     for (int k = g.begin; k < g.end; ++k)
-      for (int i = 0; i < segments_[k].size; ++i) {
-        dep_begin[segments_[k].dst + i] = begin;
-        dep_end[segments_[k].dst + i] = end;
+      for (int i = 0; i < st.segments[k].size; ++i) {
+        dep_begin[st.segments[k].dst + i] = begin;
+        dep_end[st.segments[k].dst + i] = end;
       }
   };
   int loop_first_dep = 0, open_loop = -1;  // the loop being walked: its first dependency
-  for (std::size_t si = 0; si < segments_.size(); ++si) {
-    const Segment& s = segments_[si];
+  for (std::size_t si = 0; si < st.segments.size(); ++si) {
+    const JacobianStructure::Segment& s = st.segments[si];
     if (s.group >= 0) {
       loop_first_dep = static_cast<int>(deps.size());
       open_loop = s.group;
@@ -183,10 +116,10 @@ void JacobianAssembler::build_pattern() {
       };
       for (; e < order.size() && pat[order[e]].of_index == k; ++e) {
         const Partial& p = pat[order[e]];
-        const int src = source_index(fb, p.wrt_port, p.wrt_index);
+        const int src = source_index(fb, p.wrt_port, p.wrt_index, st.signal_size);
         if (src < 0) continue;
-        if (src >= signal_size_) {
-          add(src - signal_size_);
+        if (src >= st.signal_size) {
+          add(src - st.signal_size);
         } else {
           for (int c = dep_begin[src]; c < dep_end[src]; ++c) add(deps[c]);
         }
@@ -201,28 +134,121 @@ void JacobianAssembler::build_pattern() {
       }
     }
     const bool loop_ends =
-        s.loop >= 0 && (si + 1 == segments_.size() || segments_[si + 1].loop != s.loop);
-    if (loop_ends) merge_loop(groups_[open_loop], loop_first_dep);
+        s.loop >= 0 && (si + 1 == st.segments.size() || st.segments[si + 1].loop != s.loop);
+    if (loop_ends) merge_loop(st.loops[open_loop], loop_first_dep);
   }
-  std::vector<int> row_start(static_cast<std::size_t>(n_) + 1, 0), cols;
-  for (int i = 0; i < n_; ++i) {
+  std::vector<int> row_start(static_cast<std::size_t>(st.n) + 1, 0), cols;
+  for (int i = 0; i < st.n; ++i) {
     cols.insert(cols.end(), deps.begin() + row_begin[i], deps.begin() + row_end[i]);
     row_start[i + 1] = static_cast<int>(cols.size());
   }
-  pattern_ = pattern_from_rows(n_, row_start, cols);
+  st.pattern = pattern_from_rows(st.n, row_start, cols);
+}
+
+}  // namespace
+
+std::shared_ptr<const JacobianStructure> JacobianStructure::of(const ModelEval& ev,
+                                                               bool all_outputs) {
+  auto built = std::make_shared<JacobianStructure>();
+  JacobianStructure& st = *built;
+  const Model& m = ev.model();
+  st.n = m.num_states();
+  st.signal_size = static_cast<int>(ev.signals.size());
+  const auto nb = m.blocks().size();
+
+  // The blocks the derivatives read: those with states and those whose outputs they read.
+  std::vector<char> relevant(nb, 0);
+  for (int b : m.state_blocks()) relevant[b] = 1;
+  for (const OutputEval& e : all_outputs ? m.schedule() : ev.rhs_schedule()) relevant[e.block] = 1;
+  st.partial_offset.assign(nb, -1);
+  st.partial_count.assign(nb, 0);
+  st.block_inputs_start.assign(nb + 1, 0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const FlatBlock& fb = m.blocks()[b];
+    const auto& pattern = fb.pattern->entries;
+    if (relevant[b]) {
+      if (fb.block->provides_partials() && !pattern.empty()) {
+        st.partial_offset[b] = st.values;
+        st.partial_count[b] = static_cast<int>(pattern.size());
+        st.values += st.partial_count[b];
+        st.providers.push_back(static_cast<int>(b));
+      } else if (!pattern.empty()) {
+        ++st.numeric_blocks;
+        for (std::size_t q = 0; q < fb.block->inputs().size(); ++q)
+          if (fb.slots.input_connected[q])
+            for (int k = 0; k < fb.slots.input_widths[q]; ++k)
+              st.block_inputs.push_back(fb.slots.input_offsets[q] + k);
+      }
+    }
+    st.block_inputs_start[b + 1] = static_cast<int>(st.block_inputs.size());
+  }
+  st.constant =
+      st.numeric_blocks == 0 && std::all_of(st.providers.begin(), st.providers.end(),
+                                            [&](int b) { return m.blocks()[b].block->linear(); });
+  build_segments(ev, all_outputs, st);
+  build_loops(m, st);
+  build_pattern(m, st);
+
+  std::vector<int> colour = blocksim::sim::colour_columns(st.pattern, st.num_colours);
+  st.colour_start.assign(static_cast<std::size_t>(st.num_colours) + 1, 0);
+  for (int c : colour) ++st.colour_start[c + 1];
+  for (int c = 0; c < st.num_colours; ++c) st.colour_start[c + 1] += st.colour_start[c];
+  st.colour_columns.resize(colour.size());
+  std::vector<int> next(st.colour_start.begin(), st.colour_start.end() - 1);
+  for (int j = 0; j < st.n; ++j) st.colour_columns[next[colour[j]]++] = j;
+
+  for (const auto& seg : st.segments) st.widest = std::max(st.widest, seg.size);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const int k = st.block_inputs_start[b + 1] - st.block_inputs_start[b];
+    st.most_inputs = std::max(st.most_inputs, k + m.blocks()[b].block->num_states());
+  }
+  return built;
+}
+
+JacobianAssembler::JacobianAssembler(ModelEval& ev, double rtol, double atol, bool all_outputs)
+    : ev_(ev), rtol_(rtol), atol_(atol), all_outputs_(all_outputs) {
+  RunCache& cache = ev.model().run_cache();
+  {
+    std::lock_guard<std::mutex> lock(cache.mutex);
+    auto& slot = cache.jacobian[all_outputs ? 1 : 0];
+    if (!slot) slot = JacobianStructure::of(ev, all_outputs);
+    st_ = slot;
+  }
+  n_ = st_->n;
+  signal_size_ = st_->signal_size;
+  for (const JacobianStructure::Loop& l : st_->loops) {
+    LoopTangents g;
+    g.begin = l.begin;
+    g.end = l.end;
+    g.tears = l.tears;
+    const auto n = static_cast<Eigen::Index>(g.tears.size());
+    g.a.resize(n, n);
+    g.b.resize(n);
+    g.dv.resize(n);
+    g.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(n);
+    groups_.push_back(std::move(g));
+  }
+  partials_.assign(static_cast<std::size_t>(std::max(st_->values, 1)), 0.0);
+  x_.assign(static_cast<std::size_t>(n_), 0.0);
+  fx_.assign(static_cast<std::size_t>(n_), 0.0);
+  tangent_.assign(static_cast<std::size_t>(signal_size_ + n_), 0.0);
+  dtangent_.assign(static_cast<std::size_t>(n_), 0.0);
+  scratch_.assign(static_cast<std::size_t>(st_->widest), 0.0);
+  scratch_minus_.assign(static_cast<std::size_t>(st_->widest), 0.0);
+  saved_.assign(static_cast<std::size_t>(st_->most_inputs), 0.0);
 }
 
 bool JacobianAssembler::prepare_values(double t, const double* fx) {
-  if (!fx && numeric_blocks_ > 0) {
+  if (!fx && st_->numeric_blocks > 0) {
     if (ev_.eval_derivatives(fx_.data()) != 0) return false;
     fx = fx_.data();
   }
   base_f_ = fx;
   const Model& m = ev_.model();
-  for (int b : providers_) {
-    double* v = partials_.data() + partial_offset_[b];
+  for (int b : st_->providers) {
+    double* v = partials_.data() + st_->partial_offset[b];
     ev_.guarded(b, [&] { m.blocks()[b].block->calc_partials(ev_.context(b), v); });
-    if (!all_finite(v, partial_count_[b])) {
+    if (!all_finite(v, st_->partial_count[b])) {
       ev_.nonfinite.note(m.blocks()[b], "a partial derivative", t);
       return false;
     }
@@ -248,7 +274,7 @@ bool JacobianAssembler::direction(const double* state_seed, int inject, double a
 }
 
 int JacobianAssembler::evaluate(double t, const double* x, const double* fx, double* values) {
-  const bool cache = constant_ && opened_.empty();
+  const bool cache = st_->constant && opened_.empty();
   if (cache && !constant_values_.empty()) {
     std::copy(x, x + n_, x_.begin());
     ev_.set_frame(t, x_.data());
@@ -256,7 +282,7 @@ int JacobianAssembler::evaluate(double t, const double* x, const double* fx, dou
     return 0;
   }
   const int flag = evaluate_now(t, x, fx, values);
-  if (cache && flag == 0) constant_values_.assign(values, values + pattern_.nnz());
+  if (cache && flag == 0) constant_values_.assign(values, values + st_->pattern.nnz());
   return flag;
 }
 
@@ -271,9 +297,9 @@ int JacobianAssembler::evaluate_now(double t, const double* x, const double* fx,
   // the scale cancels.
   const double srur = std::sqrt(std::numeric_limits<double>::epsilon());
   const double typical = atol_ > 0 ? atol_ / rtol_ : 0.0;
-  for (int c = 0; c < num_colours_; ++c) {
-    const int* first = colour_columns_.data() + colour_start_[c];
-    const int* last = colour_columns_.data() + colour_start_[c + 1];
+  for (int c = 0; c < st_->num_colours; ++c) {
+    const int* first = st_->colour_columns.data() + st_->colour_start[c];
+    const int* last = st_->colour_columns.data() + st_->colour_start[c + 1];
     for (const int* j = first; j != last; ++j) {
       const double size = std::max(std::fabs(x_[*j]), typical);
       tangent_[signal_size_ + *j] = srur * (size > 0 ? size : 1.0);
@@ -282,16 +308,16 @@ int JacobianAssembler::evaluate_now(double t, const double* x, const double* fx,
     for (const int* j = first; j != last; ++j) {
       const double inc = tangent_[signal_size_ + *j];
       tangent_[signal_size_ + *j] = 0.0;
-      for (int k = pattern_.col_start[*j]; k < pattern_.col_start[*j + 1]; ++k)
-        values[k] = dtangent_[pattern_.row[k]] / inc;
+      for (int k = st_->pattern.col_start[*j]; k < st_->pattern.col_start[*j + 1]; ++k)
+        values[k] = dtangent_[st_->pattern.row[k]] / inc;
     }
   }
   return 0;
 }
 
 bool JacobianAssembler::run_segments() {
-  for (std::size_t i = 0; i < segments_.size(); ++i) {
-    const Segment& s = segments_[i];
+  for (std::size_t i = 0; i < st_->segments.size(); ++i) {
+    const Segment& s = st_->segments[i];
     if (s.group < 0) {
       if (!run_segment(s)) return false;
       continue;
@@ -310,7 +336,7 @@ bool JacobianAssembler::run_segment(const Segment& s) {
   } else {
     std::fill(out + s.dst, out + s.dst + s.size, 0.0);
     for (int k = s.term_begin; k < s.term_end; ++k) {
-      const Term& term = terms_[k];
+      const Term& term = st_->terms[k];
       out[term.dst] += partials_[term.value] * tangent_[term.src];
     }
   }
@@ -328,7 +354,7 @@ bool JacobianAssembler::run_segment(const Segment& s) {
 // The loop's segments once, from the torn elements' tangents as they are.
 bool JacobianAssembler::loop_pass(const LoopTangents& g) {
   for (int k = g.begin; k < g.end; ++k)
-    if (!run_segment(segments_[k])) return false;
+    if (!run_segment(st_->segments[k])) return false;
   return true;
 }
 
@@ -359,8 +385,8 @@ bool JacobianAssembler::loop_tangents(LoopTangents& g) {
 // in place and restored.
 bool JacobianAssembler::numeric_segment(const Segment& s, double* out) {
   const FlatBlock& fb = ev_.model().blocks()[s.block];
-  const int* in_first = block_inputs_.data() + block_inputs_start_[s.block];
-  const int n_in = block_inputs_start_[s.block + 1] - block_inputs_start_[s.block];
+  const int* in_first = st_->block_inputs.data() + st_->block_inputs_start[s.block];
+  const int n_in = st_->block_inputs_start[s.block + 1] - st_->block_inputs_start[s.block];
   const int x0 = fb.slots.x_offset, nx = fb.block->num_states();
   double* sig = ev_.signals.data();
   const double* dx = tangent_.data() + signal_size_;

@@ -21,6 +21,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -28,6 +29,52 @@
 #include "model_eval.hpp"
 
 namespace blocksim::sim {
+
+// What the assembler derives from the model alone: which blocks provide partials, the segments
+// and terms of the tangent pass, the pattern of df/dx and its colouring. Built by the first
+// assembler of a model and shared by the later ones (the model's RunCache): a large model's
+// runs would otherwise each rebuild it, at a cost per block.
+struct JacobianStructure {
+  // One term of the tangent pass: out[dst] += partials[value] * tangent[src]; out is the
+  // signal tangents for an output segment, the derivative tangents for a derivative segment.
+  struct Term {
+    int dst, src, value;
+  };
+  // One output port or one block's derivatives, in evaluation order.
+  struct Segment {
+    int block;
+    int port;       // -1: derivatives
+    bool numeric;   // differentiated by a difference quotient (no partials)
+    int dst, size;  // rows: signal offset (outputs) or state offset (derivatives), count
+    int term_begin, term_end;
+    int loop = -1;   // the algebraic loop (Model::loops()) it belongs to
+    int group = -1;  // the first segment of a loop: its index in loops
+  };
+  // An algebraic loop's run of segments and its torn elements (signal offsets).
+  struct Loop {
+    int begin, end;
+    std::vector<int> tears;
+  };
+  int n = 0, signal_size = 0;
+  CscPattern pattern;
+  std::vector<int> colour_start, colour_columns;  // the columns of each colour
+  int num_colours = 0, numeric_blocks = 0;
+  // Every block the derivatives read is linear (constant partials).
+  bool constant = false;
+  std::vector<Segment> segments;
+  std::vector<Loop> loops;
+  std::vector<Term> terms;
+  std::vector<int> partial_offset;  // per block: first value in the partials, -1 if none
+  std::vector<int> partial_count;   // per block: its number of values
+  std::vector<int> providers;       // blocks whose calc_partials the evaluation calls
+  std::vector<int> block_inputs;    // per block, connected input element signal offsets
+  std::vector<int> block_inputs_start;
+  int values = 0;                   // partial values in all
+  int widest = 1, most_inputs = 1;  // the widest segment; the most inputs and states of a block
+
+  // all_outputs: also every output nothing integrated reads (linearisation's C and D).
+  static std::shared_ptr<const JacobianStructure> of(const ModelEval& ev, bool all_outputs);
+};
 
 class JacobianAssembler {
  public:
@@ -37,10 +84,10 @@ class JacobianAssembler {
   JacobianAssembler(const JacobianAssembler&) = delete;
   JacobianAssembler& operator=(const JacobianAssembler&) = delete;
 
-  const CscPattern& pattern() const { return pattern_; }
-  int colours() const { return num_colours_; }
+  const CscPattern& pattern() const { return st_->pattern; }
+  int colours() const { return st_->num_colours; }
   // Blocks differentiated by difference quotients (they provide no partials).
-  int numeric_blocks() const { return numeric_blocks_; }
+  int numeric_blocks() const { return st_->numeric_blocks; }
 
   // df/dx at (t, x) into values, in pattern() order. fx = f(t, x) when the caller has it (CVODE
   // does), else nullptr. Returns 0, or 1 when a value is not finite (noted in the evaluator).
@@ -72,22 +119,9 @@ class JacobianAssembler {
   }
 
  private:
-  // One term of the tangent pass: out[dst] += partials_[value] * tangent_[src]; out is the
-  // signal tangents for an output segment, the derivative tangents for a derivative segment.
-  struct Term {
-    int dst, src, value;
-  };
-  // One output port or one block's derivatives, in evaluation order.
-  struct Segment {
-    int block;
-    int port;       // -1: derivatives
-    bool numeric;   // differentiated by a difference quotient (no partials)
-    int dst, size;  // rows: signal offset (outputs) or state offset (derivatives), count
-    int term_begin, term_end;
-    int loop = -1;   // the algebraic loop (Model::loops()) it belongs to
-    int group = -1;  // the first segment of a loop: its index in groups_
-  };
-  // An algebraic loop's segments and the buffers of its tangent solve.
+  using Term = JacobianStructure::Term;
+  using Segment = JacobianStructure::Segment;
+  // An algebraic loop's segments (the structure's Loop) and the buffers of its tangent solve.
   struct LoopTangents {
     int begin, end;          // its segments
     std::vector<int> tears;  // signal offsets of its torn elements
@@ -95,33 +129,18 @@ class JacobianAssembler {
     Eigen::VectorXd b, dv;
     Eigen::PartialPivLU<Eigen::MatrixXd> lu;
   };
-  void build_segments();
-  void build_pattern();
-  void build_loops();
   int evaluate_now(double t, const double* x, const double* fx, double* values);
   bool run_segments();  // false: a value is not finite (noted)
   bool run_segment(const Segment& s);
   bool loop_pass(const LoopTangents& g);
   bool loop_tangents(LoopTangents& g);
   bool numeric_segment(const Segment& s, double* out);
-  int source_index(const FlatBlock& fb, int wrt_port, int wrt_index) const;  // -1: none
 
   ModelEval& ev_;
   double rtol_, atol_;
-  int n_ = 0, signal_size_ = 0;
-  CscPattern pattern_;
-  std::vector<int> colour_;                         // per column
-  std::vector<int> colour_start_, colour_columns_;  // the columns of each colour
-  int num_colours_ = 0, numeric_blocks_ = 0;
-
-  std::vector<Segment> segments_;
+  std::shared_ptr<const JacobianStructure> st_;
+  int n_ = 0, signal_size_ = 0;  // st_'s, at hand
   std::vector<LoopTangents> groups_;
-  std::vector<Term> terms_;
-  std::vector<int> partial_offset_;  // per block: first value in partials_, -1 if none
-  std::vector<int> partial_count_;   // per block: its number of values
-  std::vector<int> providers_;       // blocks whose calc_partials the evaluation calls
-  std::vector<int> block_inputs_;    // per block, connected input element signal offsets
-  std::vector<int> block_inputs_start_;
 
   // Buffers of one evaluation, allocated once.
   std::vector<double> x_, fx_, partials_;
@@ -129,9 +148,8 @@ class JacobianAssembler {
   std::vector<double> dtangent_;  // derivative tangents: J times the seed
   std::vector<double> scratch_, scratch_minus_, saved_;
   bool central_ = false;
-  // Every block the derivatives read is linear (constant partials): evaluate() computes the
+  // Every block the derivatives read is linear (st_->constant): evaluate() computes the
   // Jacobian once and then copies it.
-  bool constant_ = false;
   std::vector<double> constant_values_;
   const double* base_f_ = nullptr;  // f(t, x) of the current evaluation
   bool all_outputs_ = false;

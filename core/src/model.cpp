@@ -9,6 +9,7 @@
 #include "blocksim/errors.hpp"
 #include "blocksim/limits.hpp"
 #include "blocksim/subsystem.hpp"
+#include "run_cache.hpp"
 
 namespace blocksim {
 namespace {
@@ -449,7 +450,8 @@ std::string fingerprint_of(const std::vector<FlatBlock>& blocks) {
 
 }  // namespace
 
-Model::Model(const Diagram& diagram, const ModelOptions& options) {
+Model::Model(const Diagram& diagram, const ModelOptions& options)
+    : run_cache_(std::make_shared<sim::RunCache>()) {
   Flattener f(diagram);
   blocks_ = std::move(f.blocks);
   check_model_size(blocks_);
@@ -676,6 +678,7 @@ std::shared_ptr<const Model> Model::with_blocks(
         !same_interface(*blocks_[static_cast<std::size_t>(index)].block, *block))
       return nullptr;
   auto copy = std::make_shared<Model>(*this);
+  copy->run_cache_ = std::make_shared<sim::RunCache>();  // other blocks, other structure
   for (const auto& [index, block] : replacements) {
     FlatBlock& fb = copy->blocks_[static_cast<std::size_t>(index)];
     fb.block = block;

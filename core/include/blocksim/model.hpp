@@ -19,6 +19,9 @@
 namespace blocksim {
 
 class Diagram;
+namespace sim {
+struct RunCache;  // core/src/run_cache.hpp
+}
 
 // A block's Jacobian pattern (Block::jacobian_pattern()) with its entries grouped by the port
 // they belong to (derivatives first, then output 0, 1, ...; by row within a port). Built once
@@ -118,12 +121,16 @@ class Model {
   const std::vector<int>& state_blocks() const { return state_blocks_; }
   const std::vector<int>& zc_blocks() const { return zc_blocks_; }
   const std::vector<int>& hook_blocks() const { return hook_blocks_; }
+  // What the runs derive from the model alone, built by the first run that needs it (internal
+  // to the simulator).
+  sim::RunCache& run_cache() const { return *run_cache_; }
 
  private:
   void build_indices();
   // The schedule and loops_ from the port graph: node -> (successor, via input of its block).
   void schedule_with_loops(const std::vector<std::vector<std::pair<int, int>>>& succ);
   std::vector<FlatBlock> blocks_;
+  std::shared_ptr<sim::RunCache> run_cache_;
   std::vector<OutputEval> schedule_;
   std::vector<AlgebraicLoop> loops_;
   std::vector<SignalInfo> signals_;
