@@ -8,11 +8,14 @@
 #include <cmath>
 #include <random>
 #include <sstream>
+#include <thread>
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/plugin.hpp"
+#include "blocksim/registry.hpp"
 #include "blocksim/simulator.hpp"
+#include "run_cache.hpp"
 #include "test_support.hpp"
 
 using namespace blocksim;
@@ -201,4 +204,47 @@ TEST(Jacobian, APluginBlockWithoutPartialsIsDifferentiatedNumerically) {
   ASSERT_EQ(a.t.size(), b.t.size());
   for (std::size_t i = 0; i < a.t.size(); ++i)
     EXPECT_NEAR(a.column("plant.y")[i], b.column("plant.y")[i], 1e-7);
+}
+
+// The Jacobian's structure is built by a model's first run and shared by the later ones
+// (core/src/run_cache.hpp), also when runs start on several threads at once; a model with
+// swapped blocks starts its own.
+TEST(Jacobian, TheStructureIsBuiltOncePerModelAndSharedByRunsOnSeveralThreads) {
+  Diagram d;
+  d.add("Step", "u", {{"time", 0.1}});
+  std::string prev = "u.y";
+  for (int k = 0; k < 300; ++k) {
+    const std::string name = "lag" + std::to_string(k);
+    d.add("TransferFunction", name, {{"num", {1.0}}, {"den", {0.05, 1.0}}});
+    d.connect(prev, name + ".u");
+    prev = name + ".y";
+  }
+  const Model m(d);
+  SimOptions o;
+  o.t_end = 2;
+  o.log = {"lag299.y"};
+  sim::RunCache& cache = m.run_cache();
+  EXPECT_FALSE(cache.jacobian[0]);
+  std::vector<Result> results(4);
+  std::vector<std::thread> threads;
+  for (auto& r : results) threads.emplace_back([&] { r = simulate(m, o); });
+  for (auto& t : threads) t.join();
+  const auto built = cache.jacobian[0];
+  ASSERT_TRUE(built);
+  const Result serial = simulate(m, o);
+  EXPECT_EQ(cache.jacobian[0], built) << "a later run reuses it";
+  for (const Result& r : results) {
+    EXPECT_EQ(r.stats.steps, serial.stats.steps);
+    EXPECT_EQ(r.column("lag299.y"), serial.column("lag299.y"));
+  }
+  EXPECT_EQ(serial.linear_solver, "band (upper 0, lower 1)");
+  // A model with a block swapped (same interface, another time constant) has its own.
+  const auto swapped = m.with_blocks(
+      {{m.find_block("lag7"),
+        default_registry().get("TransferFunction").create({{"num", {1.0}}, {"den", {0.5, 1.0}}})}});
+  ASSERT_TRUE(swapped);
+  EXPECT_FALSE(swapped->run_cache().jacobian[0]);
+  const Result other = simulate(*swapped, o);
+  EXPECT_NE(swapped->run_cache().jacobian[0], built);
+  EXPECT_NE(other.column("lag299.y"), serial.column("lag299.y"));
 }
