@@ -378,6 +378,29 @@ void check_model_size(const std::vector<FlatBlock>& blocks) {
                        "reduce the widths or the number of blocks");
 }
 
+// The Jacobian patterns of all blocks together at most kMaxModelElements entries, counted
+// before any is built (each block's own limit is pattern_of's).
+void check_pattern_sizes(const std::vector<FlatBlock>& blocks) {
+  long long total = 0, largest = -1;
+  std::size_t which = 0;
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const long long n = blocks[b].block->jacobian_pattern_size();
+    total += n;
+    if (n > largest) {
+      largest = n;
+      which = b;
+    }
+  }
+  if (total > kMaxModelElements && largest <= kMaxBlockElements)
+    throw DiagramError("the blocks' Jacobian patterns would have " + std::to_string(total) +
+                           " entries together, more than " + std::to_string(kMaxModelElements) +
+                           " (the largest, " +
+                           describe_block(blocks[which].path, blocks[which].type) + ", has " +
+                           std::to_string(largest) + ")",
+                       "declare the partials of blocks that declare none (declare_partial, "
+                       "docs/custom-blocks.md), or reduce the widths");
+}
+
 // The block's pattern, grouped by port; refused beyond kMaxBlockElements before it is built
 // (a block that declares no pattern is taken to be dense: a wide one would exhaust memory).
 std::shared_ptr<const BlockPattern> pattern_of(const FlatBlock& fb) {
@@ -455,6 +478,7 @@ Model::Model(const Diagram& diagram, const ModelOptions& options)
   Flattener f(diagram);
   blocks_ = std::move(f.blocks);
   check_model_size(blocks_);
+  check_pattern_sizes(blocks_);
   for (FlatBlock& fb : blocks_) fb.pattern = pattern_of(fb);
   fingerprint_ = fingerprint_of(blocks_);
   const int nb = static_cast<int>(blocks_.size());

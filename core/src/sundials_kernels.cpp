@@ -319,6 +319,8 @@ int dense_zero(SUNMatrix a) {
 }
 
 int dense_copy(SUNMatrix from, SUNMatrix to) {  // SUNMatCopy(A, B): B = A
+  if (SM_ROWS_D(from) != SM_ROWS_D(to) || SM_COLUMNS_D(from) != SM_COLUMNS_D(to))
+    return SUNMatCopy_Dense(from, to);  // SUNDIALS' answer to mismatched sizes
   std::memcpy(SM_DATA_D(to), SM_DATA_D(from), dense_bytes(from));
   return SUNMAT_SUCCESS;
 }

@@ -175,12 +175,12 @@ TEST(SizeLimits, ADenseNewtonMatrixBeyondTheLimitIsRefusedBeforeTheSolverStarts)
   EXPECT_NEAR(r.series.at(0).data.back(), std::exp(-0.1), 1e-5);
 }
 
-// y = f(u) of width 5000 that declares no partials: taken to be dense, 2.5e7 entries.
+// y = f(u) of `width` that declares no partials: taken to be dense, width^2 entries.
 class WideOpaque : public Block {
  public:
-  WideOpaque() {
-    add_input("u", 5000);
-    add_output("y", 5000);
+  explicit WideOpaque(int width = 5000) {
+    add_input("u", width);
+    add_output("y", width);
   }
   void calc_output(const Context&, int, double* y) const override { y[0] = 0; }
 };
@@ -219,6 +219,24 @@ TEST(SizeLimits, ADenseDefaultPatternBeyondTheLimitIsRefusedAtCompileNamingTheBl
               std::string::npos)
         << m;
     EXPECT_NE(e.hint().find("declare_partial"), std::string::npos) << e.hint();
+  }
+  // Under the limit one by one, over the model's together: 2.5e6 entries each (1600 wide).
+  Diagram many;
+  for (int k = 0; k < 9; ++k) {
+    const std::string s = "s" + std::to_string(k), f = "f" + std::to_string(k);
+    many.add_block(s, std::make_shared<WideSource>(1600), "WideSource");
+    many.add_block(f, std::make_shared<WideOpaque>(1600), "WideOpaque");
+    many.connect(s + ".y", f + ".u");
+  }
+  try {
+    const Model m(many);
+    FAIL() << "expected a DiagramError";
+  } catch (const DiagramError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("the blocks' Jacobian patterns would have 23040000 entries together, more "
+                     "than 20000000 (the largest, block \"f0\" (type WideOpaque), has 2560000)"),
+              std::string::npos)
+        << m;
   }
   // The count agrees with the pattern built, declared or dense by default.
   const SmallOpaque opaque;
