@@ -6,7 +6,6 @@
 #include <new>
 
 #include "blocksim/errors.hpp"
-#include "jacobian_structure.hpp"
 
 namespace blocksim::sim {
 
@@ -143,9 +142,8 @@ std::vector<int> ModelEval::evaluation_order() const {
 }
 
 // Linear blocks' terms, from their partials, evaluated once (they are constants). An entry that
-// is a term of an unconnected input (which reads zeros) is left out.
-// Each linear block's pattern and values are read once and its terms grouped by port (a Demux
-// has up to 1024 ports: scanning its pattern per port was quadratic).
+// is a term of an unconnected input (which reads zeros) is left out. Each block's partials are
+// computed once and its terms taken port by port from the model's grouping (BlockPattern).
 void ModelEval::build_linear_terms() {
   frame.x = x.data();
   const auto nb = model_.blocks().size();
