@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   blocksim::load_plugin(TEST_GOOD_PLUGIN);
   blocksim::SimOptions o;
   o.t_end = 20;
+  o.max_step = 0;  // unlimited, as in the benchmarks against hand-written programs
   o.output_step = 0.01;
   o.rtol = 1e-10;
   o.atol = 1e-12;

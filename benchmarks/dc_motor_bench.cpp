@@ -27,6 +27,7 @@ namespace {
 blocksim::SimOptions options(double t_end) {
   blocksim::SimOptions opt;
   opt.t_end = t_end;
+  opt.max_step = 0;                      // unlimited, as in the hand-written program
   opt.output_step = 1e-3 * t_end / 0.5;  // always 501 samples
   opt.rtol = 1e-6;
   opt.atol = 1e-9;

@@ -137,6 +137,7 @@ int main(int argc, char** argv) {
     double peak = 0, model_mib = 0;
     blocksim::SimOptions o;
     o.t_end = 10;
+    o.max_step = 0;  // unlimited, as in the hand-written program
     o.output_step = 0.1;
     o.rtol = 1e-6;
     o.atol = 1e-9;

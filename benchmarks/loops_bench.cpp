@@ -171,6 +171,7 @@ int main(int argc, char** argv) {
   const double compile = seconds_since(t_compile);
   blocksim::SimOptions o;
   o.t_end = 0.5;
+  o.max_step = 0;  // unlimited, as in the hand-written program
   o.output_step = 1e-3;
   o.rtol = 1e-6;
   o.atol = 1e-9;

@@ -15,15 +15,20 @@ add_library(blocksim SHARED
   src/simulator.cpp
   src/run_state.cpp
   src/linearize.cpp
+  src/linearize_sampled.cpp
+  src/discretize.cpp
   src/trim.cpp
+  src/trim_check.cpp
   src/model_eval.cpp
   src/model_fold.cpp
   src/output_log.cpp
   src/event_instant.cpp
   src/run_guards.cpp
+  src/zeno_guard.cpp
   src/result.cpp
   src/expressions.cpp
   src/diagram_loader.cpp
+  src/param_overrides.cpp
   src/json_reader.cpp
   src/sim_options.cpp
   src/diagram_saver.cpp

@@ -10,6 +10,9 @@ target_include_directories(blocksim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${
 # The SUNDIALS kernels test compares the engine's kernels (exported by libblocksim, declared in
 # core/src) with SUNDIALS' own.
 target_include_directories(blocksim_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+# The Fcn block's expression compiler (blocks/src/fcn_program.hpp) against muParser.
+target_include_directories(blocksim_tests PRIVATE ${PROJECT_SOURCE_DIR}/blocks/src)
+target_link_libraries(blocksim_tests PRIVATE muparser::muparser)
 target_link_libraries(blocksim_tests PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial
                       SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense SUNDIALS::sunmatrixband
                       SUNDIALS::sunlinsolband)

@@ -1,33 +1,24 @@
 #include "blocksim/blocks/fcn.hpp"
 
-#include <muParser.h>
+#include "fcn_program.hpp"
 
 namespace blocksim {
 namespace {
 
-// One run's parser, compiled once, its variables bound to `values` (t, then the inputs).
+// One run's buffers: t and the inputs (the program's variables), and its evaluation stack.
 class FcnWork : public Work {
  public:
-  FcnWork(const std::string& expr, const std::vector<std::string>& inputs)
-      : values(inputs.size() + 1, 0.0) {
-    parser.DefineConst("pi", M_PI);
-    parser.DefineConst("e", M_E);
-    parser.DefineVar("t", &values[0]);
-    for (std::size_t k = 0; k < inputs.size(); ++k) parser.DefineVar(inputs[k], &values[k + 1]);
-    if (inputs.size() == 1) parser.DefineVar("u1", &values[1]);
-    parser.SetExpr(expr);
-    parser.Eval();  // parses now: later calls run the bytecode
-  }
+  FcnWork(int inputs, int stack_size)
+      : vars(static_cast<std::size_t>(inputs) + 1), stack(stack_size) {}
   bool save(std::vector<double>&) const override { return true; }  // no state between calls
   bool restore(const double*, std::size_t n) override { return n == 0; }
 
-  mu::Parser parser;
-  // Written by calc_output (const) before each evaluation: per run, never shared.
-  mutable std::vector<double> values;
+  // Written by the const calc_* before each evaluation: per run, never shared.
+  mutable std::vector<double> vars, stack;
 };
 
-// muParser reads "u = 3" as an assignment to u and "1, 2" as two results: neither is a value.
-void check_one_value(const std::string& expr, const mu::Parser& p) {
+// "u = 3" would be an assignment (in muParser's syntax, which the expressions follow).
+void check_no_assignment(const std::string& expr) {
   for (std::size_t i = 0; i < expr.size(); ++i)
     if (expr[i] == '=' && (i == 0 || std::string("=<>!").find(expr[i - 1]) == std::string::npos) &&
         (i + 1 == expr.size() || expr[i + 1] != '='))
@@ -35,9 +26,6 @@ void check_one_value(const std::string& expr, const mu::Parser& p) {
                        "\"" + expr.substr(0, 80) + "\" assigns a variable (at position " +
                            std::to_string(i) + ")",
                        "write the value itself; == compares");
-  if (p.GetNumResults() != 1)
-    throw ParamError("expr", "\"" + expr.substr(0, 80) + "\" gives " +
-                                 std::to_string(p.GetNumResults()) + " values, not one");
 }
 
 }  // namespace
@@ -48,42 +36,78 @@ const ParamTable<Fcn::Params>& Fcn::param_table() {
           .string("expr", &Params::expr,
                   "expression in t and the inputs (u, or u1..uN), muParser syntax")
           .required()
-          .integer("inputs", &Params::inputs, "", "number of scalar inputs", check::range(1, 64));
+          .integer("inputs", &Params::inputs, "", "number of scalar inputs", check::range(1, 64))
+          .boolean("zero_crossings", &Params::zero_crossings,
+                   "locate the discontinuities of comparisons, abs, sign, min, max, floor, ceil, "
+                   "round, fix, rint, mod, rem and of && || ! ?: by zero crossings, with modes "
+                   "held between them; false: evaluate them exactly (the solver may step over "
+                   "them)");
   return t;
 }
 
-Fcn::Fcn(const Params& p) : expr_(p.expr), inputs_(p.inputs) {
-  declare_no_time_events();
+Fcn::Fcn(const Params& p) : inputs_(p.inputs) {
   if (inputs_ < 1 || inputs_ > 64)
     throw ParamError("inputs", "must be in [1, 64], got " + std::to_string(inputs_));
-  if (expr_.size() > 10000) throw ParamError("expr", "longer than 10000 characters");
+  if (p.expr.size() > 10000) throw ParamError("expr", "longer than 10000 characters");
+  std::vector<fcn::Variable> vars = {{"t", 0}};
   if (inputs_ == 1) {
-    names_.push_back("u");
+    vars.push_back({"u", 1});
+    vars.push_back({"u1", 1});
   } else {
-    for (int k = 1; k <= inputs_; ++k) names_.push_back("u" + std::to_string(k));
+    for (int k = 1; k <= inputs_; ++k) vars.push_back({"u" + std::to_string(k), k});
   }
-  std::string vars = "t";
-  for (const auto& n : names_) vars += ", " + n;
+  check_no_assignment(p.expr);
   try {
-    const FcnWork probe(expr_, names_);  // parsed once here: errors now, not at run time
-    check_one_value(expr_, probe.parser);
-  } catch (const mu::Parser::exception_type& e) {
+    program_ = std::make_shared<const fcn::Program>(p.expr, vars);
+  } catch (const fcn::SyntaxError& e) {
+    std::string names = "t";
+    for (int k = 1; k <= inputs_; ++k) names += inputs_ == 1 ? ", u" : ", u" + std::to_string(k);
     throw ParamError("expr",
-                     "bad expression \"" + expr_.substr(0, 80) + "\": " + e.GetMsg() +
-                         " (position " + std::to_string(e.GetPos()) + ")",
-                     "the variables are " + vars);
+                     "bad expression \"" + p.expr.substr(0, 80) + "\": " + e.what + " (position " +
+                         std::to_string(e.position) + ")",
+                     "the variables are " + names);
   }
-  for (const auto& n : names_) add_input(n);
+  modes_ = p.zero_crossings && program_->switches() > 0;
+  if (modes_) {
+    add_discrete_states(std::vector<double>(program_->switches(), 0.0));
+    for (const auto& s : program_->switch_info()) {
+      add_zero_crossing(s.name + " up");
+      add_zero_crossing(s.name + " down");
+    }
+  } else {
+    declare_no_time_events();
+  }
+  for (int k = 1; k <= inputs_; ++k) add_input(inputs_ == 1 ? "u" : "u" + std::to_string(k));
   add_output("y");
 }
 
-void Fcn::calc_output(const Context& ctx, int, double* y) const {
-  const auto& w = ctx.work<FcnWork>();
-  w.values[0] = ctx.time();
-  for (int k = 0; k < inputs_; ++k) w.values[k + 1] = ctx.in(k);
-  y[0] = w.parser.Eval();
+double* Fcn::load(const Context& ctx) const {
+  double* v = ctx.work<FcnWork>().vars.data();
+  v[0] = ctx.time();
+  for (int k = 0; k < inputs_; ++k) v[k + 1] = ctx.in(k);
+  return v;
 }
 
-std::unique_ptr<Work> Fcn::make_work() const { return std::make_unique<FcnWork>(expr_, names_); }
+void Fcn::calc_output(const Context& ctx, int, double* y) const {
+  const double* v = load(ctx);
+  double* stack = ctx.work<FcnWork>().stack.data();
+  y[0] = modes_ ? program_->value(v, ctx.xd(), stack) : program_->exact(v, stack);
+}
+
+void Fcn::calc_zero_crossings(const Context& ctx, double* g) const {
+  if (modes_) program_->zero_crossings(load(ctx), ctx.xd(), ctx.work<FcnWork>().stack.data(), g);
+}
+
+void Fcn::update_modes(EventContext& ctx, bool) const {
+  if (modes_) program_->update(load(ctx), ctx.xd_mut(), ctx.work<FcnWork>().stack.data());
+}
+
+bool Fcn::modes_stale(const Context& ctx) const {
+  return modes_ && program_->stale(load(ctx), ctx.xd(), ctx.work<FcnWork>().stack.data());
+}
+
+std::unique_ptr<Work> Fcn::make_work() const {
+  return std::make_unique<FcnWork>(inputs_, program_->stack_size());
+}
 
 }  // namespace blocksim

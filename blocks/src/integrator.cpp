@@ -15,7 +15,10 @@ const ParamTable<Integrator::Params>& Integrator::param_table() {
           .number("upper", &Params::upper, "", "upper limit of the state (inf: none)",
                   check::extended())
           .string("reset", &Params::reset, "reset x to x0 on this edge of input `reset`",
-                  check::one_of({"none", "rising", "falling", "either"}));
+                  check::one_of({"none", "rising", "falling", "either"}))
+          .string("reset_to", &Params::reset_to,
+                  "x0: a reset sets x to x0; input: to input `x_reset` at the edge (needs reset)",
+                  check::one_of({"x0", "input"}));
   return t;
 }
 
@@ -54,6 +57,15 @@ Integrator::Integrator(const Params& p)
 
   add_input("u", width_);
   if (reset_ != Reset::None) add_input("reset", 1);
+  if (p.reset_to == "input") {
+    if (reset_ == Reset::None)
+      throw ParamError("reset_to", "\"input\" needs a reset edge to apply it",
+                       "set reset to \"rising\", \"falling\" or \"either\"");
+    reset_input_ = static_cast<int>(inputs().size());
+    add_input("x_reset", width_);
+  } else if (p.reset_to != "x0") {
+    throw ParamError("reset_to", "must be x0 or input, got \"" + p.reset_to + "\"");
+  }
   add_output("y", width_, Feedthrough::none());
   add_states(p.x0);
   if (limited_) add_discrete_states(std::vector<double>(width_, 0.0));
@@ -133,7 +145,8 @@ void Integrator::apply_reset_edge(EventContext& ctx, bool rising) const {
   xd[side_] = rising ? 1.0 : 0.0;
   if ((rising && reset_ == Reset::Falling) || (!rising && reset_ == Reset::Rising)) return;
   double* x = ctx.x_mut();
-  for (int k = 0; k < width_; ++k) x[k] = x0_[k];
+  const double* to = reset_input_ >= 0 ? ctx.input(reset_input_) : x0_.data();
+  for (int k = 0; k < width_; ++k) x[k] = to[k];
   if (limited_)
     for (int k = 0; k < width_; ++k) settle(ctx, k);
 }

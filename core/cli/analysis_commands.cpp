@@ -1,7 +1,8 @@
 // blocksim linearize FILE --input SIG... --output SIG... [--open SIG]... [--at T]
-//                         [--initial-state STATE.json] [--pade N] [--json] [--out M.json]
-// blocksim trim FILE [--target SIG=VALUE]... [--free SIG]... [--tolerance E]
-//                    [--max-iterations N] [--save-state STATE.json] [--json]
+//                         [--initial-state STATE.json] [--pade N] [--sample-time TS]
+//                         [--method zoh|tustin] [--json] [--out M.json]
+// blocksim trim FILE [--target SIG=VALUE]... [--free SIG]... [--derivative STATE=VALUE]...
+//                    [--tolerance E] [--max-iterations N] [--save-state STATE.json] [--json]
 // Both take --set NAME=VALUE and --sim SETTING=VALUE like `run`.
 #include "analysis_commands.hpp"
 
@@ -74,6 +75,8 @@ struct LinearizeArgs {
   std::vector<std::string> inputs, outputs, open;
   double at = 0;
   int pade = 0;
+  double sample_time = 0;
+  std::string method = "zoh";
 };
 
 int run_linearize(const LinearizeArgs& a, bool at_given) {
@@ -82,6 +85,8 @@ int run_linearize(const LinearizeArgs& a, bool at_given) {
   LinearizeOptions how;
   how.open = a.open;
   how.pade_order = a.pade;
+  how.sample_time = a.sample_time;
+  how.method = a.method;
   how.at_start = !at_given;
   if (at_given) o.t_end = a.at;
   const auto model =
@@ -90,6 +95,10 @@ int run_linearize(const LinearizeArgs& a, bool at_given) {
   const std::size_t n = lm.states.size(), m = lm.inputs.size(), p = lm.outputs.size();
   if (!a.common.json) {
     std::printf("linearised at t = %.17g: %zu states, %zu inputs, %zu outputs\n", lm.t, n, m, p);
+    if (lm.sample_time > 0)
+      std::printf("discrete time, sample time %.17g s (%s)\n", lm.sample_time, lm.method.c_str());
+    else if (!lm.method.empty())
+      std::printf("continuous time (discrete blocks converted by %s)\n", lm.method.c_str());
     print_matrix("A", lm.A, n, n, lm.states);
     print_matrix("B", lm.B, n, m, lm.states);
     print_matrix("C", lm.C, p, n, lm.outputs);
@@ -109,13 +118,15 @@ int run_linearize(const LinearizeArgs& a, bool at_given) {
                   {"C", rows(lm.C, p, n)},
                   {"D", rows(lm.D, p, m)},
                   {"x", lm.x},
-                  {"dx", lm.dx}});
+                  {"dx", lm.dx},
+                  {"sample_time", lm.sample_time},
+                  {"method", lm.method}});
   return kOk;
 }
 
 struct TrimArgs {
   Common common;
-  std::vector<std::string> targets, free;
+  std::vector<std::string> targets, free, derivatives;
   std::string save_state;
   double tolerance = 1e-10;
   int max_iterations = 100;
@@ -124,12 +135,19 @@ struct TrimArgs {
 int run_trim(const TrimArgs& a) {
   const DiagramFile df = load(a.common);
   TrimOptions t;
-  for (const auto& s : a.targets) {
-    const Override o = parse_override(s);
-    if (!o.value.is_number())
-      throw ParamError("--target", "expected SIGNAL=NUMBER, got \"" + s.substr(0, 60) + "\"");
-    t.targets.emplace_back(o.target, o.value.get<double>());
-  }
+  auto pairs = [](const std::vector<std::string>& given, const char* flag, const char* what) {
+    std::vector<std::pair<std::string, double>> out;
+    for (const auto& s : given) {
+      const Override o = parse_override(s);
+      if (!o.value.is_number())
+        throw ParamError(
+            flag, std::string("expected ") + what + "=NUMBER, got \"" + s.substr(0, 60) + "\"");
+      out.emplace_back(o.target, o.value.get<double>());
+    }
+    return out;
+  };
+  t.targets = pairs(a.targets, "--target", "SIGNAL");
+  t.derivatives = pairs(a.derivatives, "--derivative", "STATE");
   t.free = a.free;
   t.tolerance = a.tolerance;
   t.max_iterations = a.max_iterations;
@@ -144,6 +162,7 @@ int run_trim(const TrimArgs& a) {
     for (std::size_t i = 0; i < r.free.size(); ++i)
       std::printf("  %-24s = %.15g (free)\n", r.free[i].c_str(), r.u[i]);
     for (const auto& u : r.unmet) std::printf("  not met: %s\n", u.c_str());
+    for (const auto& u : r.inconsistent) std::printf("  inconsistent: %s\n", u.c_str());
   }
   Json free = Json::object();
   for (std::size_t i = 0; i < r.free.size(); ++i) free[r.free[i]] = r.u[i];
@@ -155,7 +174,9 @@ int run_trim(const TrimArgs& a) {
                   {"free", free},
                   {"equations", r.equations},
                   {"residuals", r.residuals},
-                  {"unmet", r.unmet}});
+                  {"unmet", r.unmet},
+                  {"inconsistent", r.inconsistent},
+                  {"start_dx", r.start_dx}});
   if (!a.save_state.empty()) save_snapshot(*r.operating_point, a.save_state);
   return r.ok ? kOk : kSimulationFailed;
 }
@@ -172,12 +193,19 @@ std::function<int()> add_analysis_commands(CLI::App& app) {
   lc->add_option("--open", lin->open, "signal cut for the analysis: a loop opening (repeatable)");
   lc->add_option("--at", lin->at, "run to this time and linearise there (default: the start)");
   lc->add_option("--pade", lin->pade, "replace transport delays by Pade approximations, order N");
+  lc->add_option("--sample-time", lin->sample_time,
+                 "a discrete-time model at this period (default 0: continuous time)");
+  lc->add_option("--method", lin->method,
+                 "conversions between time bases: zoh (default) or tustin");
 
   auto tr = std::make_shared<TrimArgs>();
-  auto* tc = app.add_subcommand("trim", "an operating point: derivatives zero, targets met");
+  auto* tc =
+      app.add_subcommand("trim", "an operating point: derivatives zero (or as given), targets met");
   add_common(tc, tr->common);
   tc->add_option("--target", tr->targets, "SIGNAL=VALUE an output must reach (repeatable)");
   tc->add_option("--free", tr->free, "a signal whose value is an unknown (repeatable)");
+  tc->add_option("--derivative", tr->derivatives,
+                 "STATE=VALUE: dx/dt of a state (\"block\" or \"block[i]\"), else 0 (repeatable)");
   tc->add_option("--tolerance", tr->tolerance, "on every equation, relative to its terms");
   tc->add_option("--max-iterations", tr->max_iterations, "Gauss-Newton iterations at most");
   tc->add_option("--save-state", tr->save_state, "write the operating point (a snapshot)");

@@ -5,11 +5,12 @@
 //                     [--save-state STATE.json] [--initial-state STATE.json] [--x0 BLOCK=V]...
 //   blocksim validate FILE...
 //   blocksim describe [TYPE] [--markdown] [--json-schema] [--simulation]
-//   blocksim graph FILE
+//   blocksim graph FILE [--set NAME=VALUE]... [--json]
 //   blocksim stepinfo FILE --signal S --final F [--t-step T] [--derivative S] [--json]
 //   blocksim identify FILE --signal S --final F [--t-step T] [--dead-time T] [--fit-delay]
 //   blocksim deovershoot FILE --reference REF --output S [--output-derivative S] --out NEW.json
 //   blocksim linearize FILE --input SIG... --output SIG... [--open SIG]... [--at T] [--pade N]
+//                      [--sample-time TS] [--method zoh|tustin]
 //   blocksim trim FILE [--target SIG=VALUE]... [--free SIG]... [--save-state STATE.json]
 //   blocksim sweep FILE [--set NAME=VALUES]... [--sample NAME=DIST --n N] [--cases CSV] [--out T]
 // Exit codes: 0 ok, 1 simulation failure (partial results still written), 2 invalid input,
@@ -209,8 +210,12 @@ int main(int argc, char** argv) {
                          "the simulation settings (with --markdown: the table of "
                          "docs/diagram-format.md)");
 
+  bool as_json = false;
   auto* graph_cmd = app.add_subcommand("graph", "print a diagram as Graphviz DOT");
   graph_cmd->add_option("file", file, "diagram (.json)")->required();
+  graph_cmd->add_option("--set", sets, "override: NAME=VALUE or BLOCK.PARAM=VALUE, as run's");
+  graph_cmd->add_flag("--json", as_json,
+                      "print the diagram as loaded instead (parameters evaluated, as saved)");
 
   const auto run_design_command = add_design_commands(app);
   const auto run_analysis_command = add_analysis_commands(app);
@@ -276,7 +281,11 @@ int main(int argc, char** argv) {
       return kOk;
     }
     if (*graph_cmd) {
-      std::cout << diagram_to_dot(load_diagram_file(file).diagram);
+      const DiagramFile df = load_diagram_file(file, parse_overrides(sets));
+      if (as_json)
+        std::cout << diagram_to_json(df.diagram, &df.options, df.description).dump(2) << "\n";
+      else
+        std::cout << diagram_to_dot(df.diagram);
       return kOk;
     }
     if (const int code = run_design_command(); code >= 0) return code;

@@ -80,7 +80,10 @@ struct Session {
   std::map<std::string, std::shared_ptr<const Json>> files;  // by canonical path, read once
   long blocks = 0, instances = 0, elements = 0;
   std::vector<std::string> unchecked;
-  std::vector<std::string> notes;            // DiagramFile::notes
+  std::vector<std::string> notes;  // DiagramFile::notes
+  // Simulink names used: alias -> (its note in `notes`, blocks using it). One note per name
+  // per load, however many blocks (a converted model has a Scope in every corner).
+  std::map<std::string, std::pair<std::size_t, long>> aliases_used;
   std::vector<std::string> skipped_plugins;  // listed but not loaded (PluginPolicy::Never)
   bool refused_plugins = false;              // listed and refused (PluginPolicy::LoadedOnly)
   static constexpr std::size_t kMaxProblems = 200;
@@ -377,13 +380,19 @@ class Loader {
         return;
       }
       problem(ptr + "/type", who + ": unknown block type " + quoted(type.substr(0, 60)),
-              suggestion_hint(type, registry_.names()));
+              registry_.unknown_type_hint(type));
       failed.insert(name);
       return;
     }
-    if (const std::string* own = registry_.alias_of(type))
-      session_.notes.push_back(file_ + ":" + prefix_ + ptr + "/type: " + who + ": \"" + type +
-                               "\" is Simulink's name; loaded as " + *own);
+    if (const std::string* own = registry_.alias_of(type)) {
+      auto [use, first] = session_.aliases_used.emplace(type, std::make_pair(0, 0));
+      if (first) {
+        use->second.first = session_.notes.size();
+        session_.notes.push_back(file_ + ":" + prefix_ + ptr + "/type: " + who + ": \"" + type +
+                                 "\" is Simulink's name; loaded as " + *own);
+      }
+      ++use->second.second;
+    }
     bool ok = true;
     const Json evaluated = evaluate_params(given, registry_.get(type), params, ptr + "/params", ok);
     if (!ok) {
@@ -616,11 +625,9 @@ class Loader {
         continue;
       }
       try {
-        const bool literal = spec->kind == ParamKind::String || spec->kind == ParamKind::Boolean ||
-                             spec->kind == ParamKind::Strings;
         if (uses) params.begin_uses();
         try {
-          resolved[it.key()] = literal ? it.value() : params.resolve(it.value());
+          resolved[it.key()] = evaluate_param(it.value(), spec, params);
         } catch (...) {
           if (uses) params.end_uses();
           throw;
@@ -650,19 +657,8 @@ class Loader {
 void apply_block_overrides(DiagramFile& f, const std::vector<Override>& block_overrides,
                            const Session& session, std::vector<std::string>& problems) {
   for (const auto& o : block_overrides) {
-    const auto dot = o.target.find('.');
-    const std::string block = o.target.substr(0, dot), param = o.target.substr(dot + 1);
     try {
-      const BlockEntry& e = f.diagram.entry(block);
-      if (e.subsystem || e.params.is_null())
-        throw ParamError(param,
-                         "setting a parameter of a subsystem or custom block is not supported",
-                         "set a diagram parameter instead");
-      DiagramParameters table;
-      for (auto it = f.parameters.begin(); it != f.parameters.end(); ++it)
-        table.define(it.key(), it.value());
-      f.diagram.set_params(block, {{param, o.value.is_string() ? table.resolve(o.value) : o.value}},
-                           session.registry);
+      set_block_parameter(f.diagram, f.parameters, o, session.registry);
     } catch (const Error& e) {
       problems.push_back(override_text(session.options, o.target) + ": " + e.what());
     }
@@ -708,6 +704,10 @@ DiagramFile finish(std::shared_ptr<const Json> source, const std::string& origin
                self.empty() ? std::vector<std::string>{} : std::vector<std::string>{self}, out, 0);
   if (problems.empty()) apply_block_overrides(out, block_overrides, session, problems);
   out.unchecked = session.unchecked;
+  for (const auto& [alias, use] : session.aliases_used)
+    if (use.second > 1)
+      session.notes[use.first] += " (and in " + std::to_string(use.second - 1) + " more block" +
+                                  (use.second > 2 ? "s)" : ")");
   out.notes = session.notes;
   if (problems.empty() && out.unchecked.empty()) {
     try {
@@ -734,21 +734,6 @@ DiagramFile finish(std::shared_ptr<const Json> source, const std::string& origin
 }
 
 }  // namespace
-
-Override parse_override(const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw ParamError("--set", "expected NAME=VALUE or BLOCK.PARAM=VALUE, got \"" + text + "\"");
-  Override o;
-  o.target = text.substr(0, eq);
-  const std::string value = text.substr(eq + 1);
-  try {
-    o.value = parse_json_text(value, "--set");
-  } catch (const DiagramError&) {
-    o.value = value;  // an expression or a bare string
-  }
-  return o;
-}
 
 DiagramFile load_diagram_file(const std::string& path, const LoadOptions& options,
                               const Registry& registry) {

@@ -23,6 +23,7 @@ EventInstant::EventInstant(ModelEval& ev, const SimOptions& opt, Result& result)
   handled_.assign(nzc, 0);
   next_handled_.assign(nzc, 0);
   root_flags_.assign(nzc, 0);
+  fired_.reserve(2 * static_cast<std::size_t>(nzc) + 16);  // no allocation at events
   const int nb = static_cast<int>(m.blocks().size());
   for (int b = 0; b < nb; ++b) {
     if (m.blocks()[b].block->has_time_events()) event_blocks_.push_back(b);
@@ -265,6 +266,7 @@ void EventInstant::fire_crossing(double t, std::size_t i, bool rising, std::vect
   ev_.guarded(b, [&] { fb.block->on_zero_crossing(z, rising, ec); });
   mark_handled(b, marks);
   ++result_.stats.zero_crossings;
+  if (fired_.size() < fired_.capacity()) fired_.push_back(2 * static_cast<int>(i) + rising);
   add_event(t, b,
             "zero crossing \"" + fb.block->zero_crossings()[z].name + "\" (" +
                 (rising ? "rising" : "falling") + (by_jump ? ", by a jump)" : ")"));
@@ -320,6 +322,7 @@ void EventInstant::propagate_jumps(double t) {
 }
 
 bool EventInstant::handle(double t, const CvodeIntegrator* roots) {
+  fired_.clear();
   ev_.eval_zero_crossings(zc_before_.data());
   std::fill(handled_.begin(), handled_.end(), 0);
   bool any = false;

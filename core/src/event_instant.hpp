@@ -50,6 +50,9 @@ class EventInstant {
     return t_event <= t + 1e-13 * std::max(1.0, std::fabs(t));
   }
   bool due_now(double t) const { return due(next_event_time(), t); }
+  // The zero crossings that fired at the last handle(), as 2 * crossing + (1 if rising): the
+  // crossing's index in the model's order (FlatBlock::zc_offset + its own index).
+  const std::vector<int>& crossings_fired() const { return fired_; }
 
  private:
   struct SampleClock {
@@ -99,6 +102,7 @@ class EventInstant {
   std::vector<double> zc_before_, zc_after_;  // zero-crossing functions around an event
   std::vector<char> handled_, next_handled_;  // crossings already handled at this instant
   int last_timed_ = 0;                        // the block of the last time event or sample hit
+  std::vector<int> fired_;                    // crossings_fired()
 };
 
 }  // namespace blocksim::sim

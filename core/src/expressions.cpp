@@ -181,7 +181,8 @@ Json DiagramParameters::resolve(const Json& v) {
 }
 
 Json evaluate_param(const Json& given, const ParamSpec* spec, DiagramParameters& params) {
-  const bool numeric = spec && spec->kind != ParamKind::String && spec->kind != ParamKind::Boolean;
+  const bool numeric = spec && spec->kind != ParamKind::String &&
+                       spec->kind != ParamKind::Boolean && spec->kind != ParamKind::Strings;
   return numeric ? params.resolve(given) : given;
 }
 

@@ -54,8 +54,10 @@ class DiagramParameters {
   std::vector<std::set<std::string>> uses_;            // open recordings
 };
 
-// A block parameter's value as given in a file, evaluated: numeric kinds through the table;
-// strings, booleans and names the block does not have (its table rejects them) as they are.
+// A parameter's value as given in a file's "params" or "simulation", by --set, overrides=,
+// params= or a sweep, evaluated for its row: numeric kinds (number, integer, vector, matrix)
+// through the table; text (strings, choices), booleans, lists of strings and names the block
+// does not have (its table rejects them) as they are. The one reading of every front end.
 Json evaluate_param(const Json& given, const ParamSpec* spec, DiagramParameters& params);
 
 }  // namespace blocksim

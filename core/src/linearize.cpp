@@ -7,6 +7,8 @@
 #include <limits>
 
 #include "blocksim/errors.hpp"
+#include "discretize.hpp"
+#include "linearize_sampled.hpp"
 #include "run.hpp"
 #include "suggest.hpp"
 
@@ -53,12 +55,19 @@ std::vector<DelayElement> find_delays(const Model& m, int pade_order) {
     const double T = fb.block->linearization_delay();
     if (T == 0.0) continue;
     const std::string who = describe_block(fb.path, fb.type);
+    if (T == kLinearizationSteps)
+      throw DiagramError("linearize: " + who +
+                             " changes its output in steps: its slope is zero wherever it is "
+                             "linearised, which would cut every path through it",
+                         "put a Gain of 1 in its place for the analysis (Simulink's \"treat as "
+                         "gain when linearizing\")");
     if (T < 0)
       throw DiagramError("linearize: " + who +
                              " keeps a history of its own, which has no finite-dimensional "
                              "linearisation",
-                         "linearise a variant of the diagram without it, or open the loop "
-                         "around it");
+                         "linearise a variant of the diagram without it (for a Memory: a "
+                         "UnitDelay with a sample time, linearised with sample_time), or open "
+                         "the loop around it");
     if (pade_order <= 0)
       throw DiagramError(
           "linearize: " + who + " delays its input by " + format_number(T) +
@@ -165,17 +174,27 @@ LinearModel Run::linear_model_here(const std::vector<std::string>& inputs,
                                    const std::vector<std::string>& outputs,
                                    const LinearizeOptions& how) {
   const Model& m = ev_.model();
-  const std::vector<DelayElement> delays = find_delays(m, how.pade_order);
-  std::vector<AnalysisPoint> in = analysis_points(m, inputs, "linearize: input"),
-                             out = analysis_points(m, outputs, "linearize: output");
+  find_delays(m, how.pade_order);  // refusals first: they say more than a misspelt signal
+  const std::vector<AnalysisPoint> in = analysis_points(m, inputs, "linearize: input"),
+                                   out = analysis_points(m, outputs, "linearize: output");
+  std::vector<int> opened;
+  for (const AnalysisPoint& p : analysis_points(m, how.open, "linearize: opening"))
+    opened.push_back(p.offset);
+  if (how.sample_time > 0 || !sampled_blocks(m).empty())
+    return sampled_model_here(in, out, opened, how);
+  return continuous_model_here(in, out, opened, how.pade_order);
+}
+
+LinearModel Run::continuous_model_here(std::vector<AnalysisPoint> in,
+                                       std::vector<AnalysisPoint> out,
+                                       const std::vector<int>& opened, int pade_order) {
+  const Model& m = ev_.model();
+  const std::vector<DelayElement> delays = find_delays(m, pade_order);
   const std::size_t n_in = in.size(), n_out = out.size();
   for (const DelayElement& e : delays) {  // the delays as extra inputs and outputs
     in.push_back(e.out);
     out.push_back(e.in);
   }
-  std::vector<int> opened;
-  for (const AnalysisPoint& p : analysis_points(m, how.open, "linearize: opening"))
-    opened.push_back(p.offset);
   const int n = m.num_states();
   const auto nn = static_cast<std::size_t>(n), ni = in.size(), no = out.size();
   LinearModel lm;
@@ -229,7 +248,7 @@ LinearModel Run::linear_model_here(const std::vector<std::string>& inputs,
     const double inc = step * std::max(1.0, std::fabs(ev_.signals[in[j].offset]));
     column(in[j].offset, inc, lm.B, lm.D, j, ni);
   }
-  if (!delays.empty()) close_delays(lm, delays, how.pade_order, n_in, n_out);
+  if (!delays.empty()) close_delays(lm, delays, pade_order, n_in, n_out);
   return lm;
 }
 
@@ -305,10 +324,13 @@ namespace {
 void check_dense_size(const Model& m, const std::vector<std::string>& inputs,
                       const std::vector<std::string>& outputs, const LinearizeOptions& how) {
   const std::size_t delays = sim::find_delays(m, how.pade_order).size();
+  const sim::SampledSize sampled = sim::sampled_size(m);  // the discrete parts' extras
   const std::size_t n = static_cast<std::size_t>(m.num_states()) +
-                        delays * static_cast<std::size_t>(how.pade_order),
-                    ni = sim::analysis_points(m, inputs, "linearize: input").size() + delays,
-                    no = sim::analysis_points(m, outputs, "linearize: output").size() + delays;
+                        delays * static_cast<std::size_t>(how.pade_order) + sampled.states,
+                    ni = sim::analysis_points(m, inputs, "linearize: input").size() + delays +
+                         sampled.inputs,
+                    no = sim::analysis_points(m, outputs, "linearize: output").size() + delays +
+                         sampled.outputs;
   if ((n + no) * (n + ni) <= kMaxLinearEntries) return;
   throw DiagramError(
       "linearize: the linear model would have " + std::to_string(n) + " states, " +
@@ -328,6 +350,10 @@ LinearModel linearize(const Model& model, const std::vector<std::string>& inputs
   if (how.pade_order < 0 || how.pade_order > 20)
     throw ParamError("pade", "the order must be 0 (delays refused) to 20, got " +
                                  std::to_string(how.pade_order));
+  if (!(how.sample_time >= 0) || !std::isfinite(how.sample_time))
+    throw ParamError("sample_time", "must be 0 (a continuous model) or a period > 0, got " +
+                                        format_number(how.sample_time));
+  sim::parse_conversion(how.method);  // checks it before the run
   check_dense_size(model, inputs, outputs, how);
   sim::Run run(model, options);
   if (how.at_start)

@@ -56,12 +56,17 @@ std::string ParamCheck::describe() const {
     return s;
   }
   const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  std::string s;
   if (has_lo && has_hi)
-    return std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
-           (hi_open ? ")" : "]");
-  if (has_lo) return (lo_open ? "> " : ">= ") + num(lo);
-  if (has_hi) return (hi_open ? "< " : "<= ") + num(hi);
-  return allow_infinite ? "any number or +-inf" : "any finite number";
+    s = std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
+        (hi_open ? ")" : "]");
+  else if (has_lo)
+    s = (lo_open ? "> " : ">= ") + num(lo);
+  else if (has_hi)
+    s = (hi_open ? "< " : "<= ") + num(hi);
+  else
+    s = allow_infinite ? "any number or +-inf" : "any finite number";
+  return automatic ? s + " or \"auto\"" : s;
 }
 
 namespace check {
@@ -98,6 +103,10 @@ ParamCheck extended() {
   c.allow_infinite = true;
   return c;
 }
+ParamCheck automatic(ParamCheck c) {
+  c.automatic = true;
+  return c;
+}
 ParamCheck one_of(std::vector<std::string> choices) {
   ParamCheck c;
   c.choices = std::move(choices);
@@ -109,6 +118,7 @@ namespace param_value {
 
 double to_number(const std::string& name, const Json& v, const ParamCheck& c) {
   double x;
+  if (c.automatic && v == "auto") return kAutomatic;
   if (v.is_number() && !v.is_boolean()) {
     x = v.get<double>();
   } else if (v.is_string() && c.allow_infinite &&
@@ -116,7 +126,9 @@ double to_number(const std::string& name, const Json& v, const ParamCheck& c) {
     x = v.get<std::string>()[0] == '-' ? -INFINITY : INFINITY;
   } else {
     throw ParamError(name, "expected a number, got " + json_kind(v),
-                     c.allow_infinite ? "write infinity as \"inf\" or \"-inf\"" : "");
+                     c.allow_infinite ? "write infinity as \"inf\" or \"-inf\""
+                     : c.automatic    ? "or \"auto\""
+                                      : "");
   }
   if (std::isnan(x) || (!c.allow_infinite && std::isinf(x)))
     throw ParamError(name, "must be finite, got " + num(x));

@@ -132,7 +132,8 @@ Rebinder::Case Rebinder::bind(const std::vector<Json>& values) const {
     if (!is_block_target(t)) continue;
     const std::string block = t.substr(0, t.find('.')), param = t.substr(t.find('.') + 1);
     try {
-      changes[block][param] = values[j].is_string() ? table.resolve(values[j]) : values[j];
+      const ParamSpec* spec = registry_.get(base_.diagram.entry(block).type).find(param);
+      changes[block][param] = evaluate_param(values[j], spec, table);
     } catch (Error& e) {
       e.add_context(t);
       throw;

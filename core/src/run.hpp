@@ -1,5 +1,6 @@
 // One run of a model (internal): the ODE for CVODE and the main loop (simulator.cpp), its start
-// and snapshots (run_state.cpp), linearisation at its current point (linearize.cpp).
+// and snapshots (run_state.cpp), linearisation at its current point (linearize.cpp,
+// linearize_sampled.cpp).
 #pragma once
 
 #include <memory>
@@ -18,6 +19,7 @@
 #include "model_eval.hpp"
 #include "output_log.hpp"
 #include "run_guards.hpp"
+#include "zeno_guard.hpp"
 
 namespace blocksim::sim {
 
@@ -46,6 +48,7 @@ class Run final : public OdeSystem {
         ev_(m),
         stop_(opt_),
         guards_(opt_),
+        zeno_(m, opt_),
         log_(ev_, opt_, result_),
         instant_(ev_, opt_, result_) {}
 
@@ -62,9 +65,25 @@ class Run final : public OdeSystem {
   LinearModel linear_model_here(const std::vector<std::string>& inputs,
                                 const std::vector<std::string>& outputs,
                                 const LinearizeOptions& how);
+  // The continuous model between signal elements, with the signals at `opened` cut and every
+  // discrete state held (linearize.cpp).
+  LinearModel continuous_model_here(std::vector<AnalysisPoint> in, std::vector<AnalysisPoint> out,
+                                    const std::vector<int>& opened, int pade_order);
+  // The model of a diagram with sample-time blocks, or at a sample time (linearize_sampled.cpp):
+  // the continuous model with the sampled blocks' outputs opened, their updates, connected.
+  LinearModel sampled_model_here(const std::vector<AnalysisPoint>& in,
+                                 const std::vector<AnalysisPoint>& out,
+                                 const std::vector<int>& opened, const LinearizeOptions& how);
   // Before start_only(): these signal elements (offsets) are held at these values, whatever
   // their drivers compute (trim's free inputs).
   void hold(std::vector<std::pair<int, double>> values) { ev_.hold(std::move(values)); }
+  // After start_only(): what the driver of signal element `offset` computes from its states and
+  // inputs at the current point (a held signal's driver, before the hold), and the element's
+  // value as its readers see it (run_state.cpp).
+  double driver_output(int offset);
+  double signal_here(int offset) const { return ev_.signals[offset]; }
+  // After start_only(): dx/dt at the current point (run_state.cpp).
+  std::vector<double> derivatives_here();
   // The complete state at the current point (a snapshot).
   Snapshot snapshot_here() const { return capture(); }
 
@@ -114,6 +133,7 @@ class Run final : public OdeSystem {
   ModelEval ev_;
   StopPoll stop_;
   EventGuards guards_;
+  ZenoGuard zeno_;
   OutputLog log_;
   EventInstant instant_;
   std::unique_ptr<JacobianAssembler> jac_;  // before integ_, which points at its pattern

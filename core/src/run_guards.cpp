@@ -126,7 +126,9 @@ void check_step_budget(const Model& model, const SimOptions& opt, double hmax, i
   const double needed = (opt.t_end - opt.t_start) / hmax;
   if (needed <= static_cast<double>(opt.max_steps)) return;
   const std::string who =
-      limiter < 0 ? std::string("the max_step setting")
+      limiter < 0 ? std::string(opt.max_step == kAutomatic
+                                    ? "the max_step setting (auto: (t_end - t_start) / 50)"
+                                    : "the max_step setting")
                   : describe_block(model.blocks()[limiter].path, model.blocks()[limiter].type);
   throw SolverError(who + " limits the step to " + fmt_num(hmax) + " s: [" + fmt_num(opt.t_start) +
                         ", " + fmt_num(opt.t_end) + "] needs at least " + fmt_num(needed) +

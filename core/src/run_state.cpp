@@ -106,4 +106,30 @@ Snapshot Run::capture() const {
   return snap;
 }
 
+double Run::driver_output(int offset) {
+  const Model& m = ev_.model();
+  for (const SignalInfo& s : m.signals()) {
+    if (offset < s.offset || offset >= s.offset + s.width) continue;
+    std::vector<double> y(static_cast<std::size_t>(s.width));
+    ev_.set_frame(t_, ev_.x.data());
+    try {
+      ev_.block(s.block).block->calc_output(ev_.context(s.block), s.port, y.data());
+    } catch (...) {
+      ev_.rethrow_naming(s.block);
+    }
+    return y[static_cast<std::size_t>(offset - s.offset)];
+  }
+  throw Error("internal: no signal holds element " + std::to_string(offset), "");
+}
+
+std::vector<double> Run::derivatives_here() {
+  const int n = ev_.model().num_states();
+  std::vector<double> dx(static_cast<std::size_t>(std::max(n, 1)), 0.0);
+  ev_.set_frame(t_, ev_.x.data());
+  ev_.eval_outputs(true);
+  if (n > 0 && ev_.eval_derivatives(dx.data()) != 0) ev_.nonfinite.raise();
+  dx.resize(static_cast<std::size_t>(n));
+  return dx;
+}
+
 }  // namespace blocksim::sim

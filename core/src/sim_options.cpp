@@ -44,8 +44,9 @@ const ParamTable<SimOptions>& sim_option_table() {
                   "a state is exactly 0",
                   check::nonnegative())
           .number("max_step", &S::max_step, "s",
-                  "largest solver step; 0: unlimited (blocks may still limit it)",
-                  check::nonnegative())
+                  "largest solver step; auto: (t_end - t_start) / 50, as Simulink's; 0: "
+                  "unlimited (blocks may still limit it)",
+                  check::automatic(check::nonnegative()))
           .number("initial_step", &S::initial_step, "s", "first solver step; 0: chosen by CVODE",
                   check::nonnegative())
           .integer("max_steps", &S::max_steps, "", "internal solver steps in the whole run",
@@ -67,6 +68,20 @@ const ParamTable<SimOptions>& sim_option_table() {
                   "events closer than this (relative to max(1, |t|)) count as consecutive for "
                   "the chattering guard",
                   check::nonnegative())
+          .integer("zeno_events", &S::zeno_events, "",
+                   "Zeno guard (docs/events.md): events of one zero crossing whose gaps shrink "
+                   "by a constant ratio accumulate at a finite time; at least this many, with "
+                   "gaps shrunk to zeno_shrink of the first, stop the run, naming the block and "
+                   "that time; 0: off",
+                   check::at_least(0))
+          .number("zeno_max_ratio", &S::zeno_max_ratio, "",
+                  "Zeno guard: the largest ratio of successive gaps that counts as shrinking "
+                  "(periodic events have 1)",
+                  check::open_interval(0, 1))
+          .number("zeno_shrink", &S::zeno_shrink, "",
+                  "Zeno guard: accumulating events stop the run once their gap is this fraction "
+                  "of the first gap of the shrinking sequence",
+                  check::open_interval(0, 1))
           .integer("max_samples", &S::max_samples, "",
                    "most rows a run logs (memory cap; the output grid is checked before the run)",
                    check::at_least(1))
@@ -111,6 +126,10 @@ void check_sim_options(const SimOptions& o) {
   if (!(o.t_end > o.t_start))
     fail("t_end",
          "must be > t_start = " + format_number(o.t_start) + ", got " + format_number(o.t_end), "");
+  if (o.zeno_events > 0 && o.zeno_events < 4)
+    fail("zeno_events",
+         "must be 0 (off) or at least 4 (two ratios of gaps), got " + std::to_string(o.zeno_events),
+         "");
   if (o.linear_solver == LinearSolver::Sparse && o.jacobian == JacobianMethod::DifferenceQuotient)
     fail("linear_solver",
          "sparse needs the assembled Jacobian (CVODE's difference quotients fill only dense and "
@@ -126,6 +145,10 @@ void check_sim_options(const SimOptions& o) {
          "raise max_samples or output_step");
   fail("output_times", fmt_count(n) + " times, more than max_samples = " + fmt_count(cap),
        "raise max_samples or give fewer times");
+}
+
+double max_step_limit(const SimOptions& o) {
+  return o.max_step == kAutomatic ? (o.t_end - o.t_start) / 50.0 : o.max_step;
 }
 
 double output_sample_count(const SimOptions& o) {

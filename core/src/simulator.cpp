@@ -86,7 +86,8 @@ void Run::start_integrator(double t0) {
   is.rtol = opt_.rtol;
   // atol = 0 is a pure relative tolerance; the dummy state of a model without states is 0.
   is.atol = m.num_states() == 0 && opt_.atol == 0 ? 1.0 : opt_.atol;
-  double hmax = opt_.max_step > 0 ? opt_.max_step : kInfinity;
+  const double limit = max_step_limit(opt_);
+  double hmax = limit > 0 ? limit : kInfinity;
   int limiter = -1;  // the block that limits the step most, or -1 (the max_step setting)
   for (std::size_t b = 0; b < m.blocks().size(); ++b) {
     const double h = m.blocks()[b].block->max_step();
@@ -124,6 +125,7 @@ void Run::loop() {
       ev_.restart = false;
       instant_.handle(t, nullptr);
       guards_.chattering(t, result_.events);
+      zeno_.check(t, instant_.crossings_fired());
       run_step_hooks();
       if (ev_.restart) integ_->reinit(t, ev_.x.data());
     }
@@ -176,6 +178,7 @@ void Run::loop() {
     if (event) {
       guards_.reset_stall();
       guards_.chattering(t_new, result_.events);
+      zeno_.check(t_new, instant_.crossings_fired());
       if (opt_.log_events) log_.record(t_new);  // the right limit
       run_step_hooks();  // hooks see the post-event values too: a jump is two points at t_new
       // Only observers' events (quiet_events): the solution is smooth there, go on.

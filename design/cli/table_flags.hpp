@@ -59,11 +59,14 @@ class TableFlags {
         out[s.name] = !v.negated;
       } else if (s.kind == ParamKind::String) {
         out[s.name] = v.text;
+      } else if (s.check.automatic && v.text == "auto") {
+        out[s.name] = v.text;
       } else {
         char* end = nullptr;
         const double x = std::strtod(v.text.c_str(), &end);
         if (v.text.empty() || *end != '\0')
-          throw ParamError(s.name, "must be a number, got \"" + v.text + "\"");
+          throw ParamError(s.name, "must be a number, got \"" + v.text + "\"",
+                           s.check.automatic ? "or \"auto\"" : "");
         out[s.name] = x;
       }
     }

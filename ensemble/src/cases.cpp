@@ -145,9 +145,9 @@ std::vector<Json> parse_values(const std::string& text_in) {
     values.back() = b;
     return values;
   }
-  const Json number = Json::parse(text, nullptr, false);
-  if (!number.is_discarded() && number.is_number()) return {number};
-  return {Json(std::string(text))};
+  Json value = value_from_text(std::string(text));
+  if (value.is_null()) throw ParamError("", where + ": null", "give the case a value");
+  return {std::move(value)};
 }
 
 CaseTable grid(const Axes& axes) {
@@ -454,10 +454,21 @@ CaseTable parse_case_csv(const std::string& text, const std::string& origin) {
     auto& values = t.rows.emplace_back(row.size());
     for (std::size_t j = 0; j < row.size(); ++j) {
       double x;
-      if (!to_double(row[j], x))
-        fail(at(number), t.names[j], in_quotes(row[j]) + " is not a finite number",
-             "case values in a CSV file are plain numbers");
-      values[j] = x;
+      const std::string_view cell = row[j];
+      if (to_double(cell, x)) {
+        values[j] = x;
+        continue;
+      }
+      // Text in double quotes ("none", for a text parameter) and true/false, read as --set
+      // reads them; a bare word is a typo of a number, refused here where it is located.
+      const bool quoted = cell.size() >= 2 && cell.front() == '"' && cell.back() == '"';
+      const Json v =
+          quoted || cell == "true" || cell == "false" ? value_from_text(std::string(cell)) : Json();
+      if (!(v.is_string() && quoted) && !v.is_boolean())
+        fail(at(number), t.names[j], in_quotes(cell) + " is not a finite number",
+             "case values in a CSV file are numbers, true/false, or text in double quotes "
+             "(\"none\")");
+      values[j] = v;
     }
   });
   if (t.rows.empty()) throw ParamError("", at(header_line) + ": a header but no cases", layout);

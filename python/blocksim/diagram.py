@@ -40,6 +40,7 @@ class Diagram:
         self._source: tuple | None = None  # (kind, payload, base_dir) when loaded
         self._python_blocks: dict[str, Any] = {}
         self.plugins: list[str] = []  # the plugin libraries the file listed (resolved paths)
+        self.notes: list[str] = []  # what loading noted (a Simulink name, loaded as blocksim's)
 
     # --- building ---
     def add(self, type: str | builtins.type[BlockType] | BlockType, name: str,
@@ -204,16 +205,15 @@ class Diagram:
                     "instead")
             _, (origin, doc), base_dir = self._source
             copy = _from_core(*_core.load_json(doc, origin, base_dir, dict(params), False,
-                                               _PARAMS_SYNTAX))
+                                               _PARAMS_SYNTAX), report_notes=False)
             copy._source = self._source
             return copy
         copy = Diagram(self.description)
         copy.__dict__.update({k: v for k, v in self.__dict__.items() if k != "_d"})
         copy._d = self._d.copy()
         for target, value in params.items():
-            block, param = target.split(".", 1)
-            try:
-                copy._d.set_params(block, {param: value})
+            try:  # read as a file's "params" are: expressions of self.parameters, text as is
+                _core.set_block_parameter(copy._d, target, value, dict(self.parameters))
             except _core.Error as e:  # say which entry of params= it was
                 raise builtins.type(e)(_PARAMS_SYNTAX.replace("%", target) + ": " + str(e)) \
                     from None
@@ -273,10 +273,14 @@ def load(source: str | os.PathLike | Mapping, overrides: Mapping[str, Any] | Non
     return d
 
 
-def _from_core(core, options, info) -> Diagram:
-    for note in info.get("notes", ()):  # e.g. a Simulink name, loaded as blocksim's
-        warnings.warn(note, stacklevel=3)
+def _from_core(core, options, info, report_notes: bool = True) -> Diagram:
+    """The Diagram of a core load. Its notes (e.g. a Simulink name, loaded as blocksim's; one per
+    name per load) are warned once, on the user's load, not on the reloads of params=."""
+    if report_notes:
+        for note in info.get("notes", ()):
+            warnings.warn(note, stacklevel=3)
     d = Diagram(info["description"])
+    d.notes = list(info.get("notes", ()))
     d._d = core
     d.options = options
     d.parameters = info["parameters"]

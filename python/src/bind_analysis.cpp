@@ -33,6 +33,8 @@ py::dict linear_model_dict(const LinearModel& lm) {
   out["dx"] = lm.dx;
   out["u"] = lm.u;
   out["y"] = lm.y;
+  out["sample_time"] = lm.sample_time;
+  out["method"] = lm.method;
   return out;
 }
 
@@ -49,6 +51,8 @@ py::dict trim_dict(const TrimResult& r) {
   out["residuals"] = r.residuals;
   out["unmet"] = r.unmet;
   out["residual"] = r.residual;
+  out["inconsistent"] = r.inconsistent;
+  out["start_dx"] = r.start_dx;
   out["operating_point"] = std::const_pointer_cast<Snapshot>(r.operating_point);
   return out;
 }
@@ -60,11 +64,14 @@ void bind_analysis(py::module_& m) {
       "linearize",
       [](const Diagram& d, const std::vector<std::string>& inputs,
          const std::vector<std::string>& outputs, py::dict options, bool at_start,
-         const std::vector<std::string>& open, int pade) {
+         const std::vector<std::string>& open, int pade, double sample_time,
+         const std::string& method) {
         const CompiledRun c(d, options);
         LinearizeOptions how;
         how.open = open;
         how.pade_order = pade;
+        how.sample_time = sample_time;
+        how.method = method;
         how.at_start = at_start;
         LinearModel lm;
         run_watched(c.options,
@@ -73,16 +80,18 @@ void bind_analysis(py::module_& m) {
       },
       py::arg("diagram"), py::arg("inputs"), py::arg("outputs"), py::arg("options"),
       py::arg("at_start"), py::arg("open") = std::vector<std::string>{}, py::arg("pade") = 0,
+      py::arg("sample_time") = 0.0, py::arg("method") = "zoh",
       "-> dict of A, B, C, D (NumPy), names, the point (blocksim/linearize.hpp)");
   m.def(
       "trim",
       [](const Diagram& d, const std::vector<std::pair<std::string, double>>& targets,
          const std::vector<std::string>& free, py::dict options, double tolerance,
-         int max_iterations) {
+         int max_iterations, const std::vector<std::pair<std::string, double>>& derivatives) {
         const CompiledRun c(d, options);
         TrimOptions t;
         t.targets = targets;
         t.free = free;
+        t.derivatives = derivatives;
         t.tolerance = tolerance;
         t.max_iterations = max_iterations;
         TrimResult r;
@@ -91,7 +100,9 @@ void bind_analysis(py::module_& m) {
       },
       py::arg("diagram"), py::arg("targets"), py::arg("free"), py::arg("options"),
       py::arg("tolerance") = 1e-10, py::arg("max_iterations") = 100,
-      "-> dict: ok, message, states, x, free, u, equations, residuals, unmet, operating_point");
+      py::arg("derivatives") = std::vector<std::pair<std::string, double>>{},
+      "-> dict: ok, message, states, x, free, u, equations, residuals, unmet, inconsistent, "
+      "start_dx, operating_point");
 }
 
 }  // namespace blocksim::python

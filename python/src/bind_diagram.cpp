@@ -305,6 +305,14 @@ void bind_diagram(py::module_& m) {
       py::arg("doc"), py::arg("origin") = "<dict>", py::arg("base_dir") = ".",
       py::arg("overrides") = py::dict(), py::arg("allow_plugins") = false,
       py::arg("override_syntax") = "overrides={\"%\": ...}");
+  m.def(
+      "set_block_parameter",
+      [](Diagram& d, const std::string& target, py::handle value, py::dict parameters) {
+        set_block_parameter(d, to_json(parameters), {target, to_json(value)});
+      },
+      py::arg("diagram"), py::arg("target"), py::arg("value"), py::arg("parameters"),
+      "sets \"block.param\" as loading a file with it would (expressions of `parameters` for "
+      "numeric kinds, text as it is)");
   m.def("default_options", [] { return from_json(options_json(SimOptions{})); });
   m.def(
       "simulation_settings", [] { return describe_sim_options_text(); },

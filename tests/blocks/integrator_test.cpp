@@ -93,7 +93,7 @@ TEST(Integrator, HeldValueIsTheLimitExactly) {
   const Result r = simulate(d, tight(2.0, 0.125));
   const auto x = r.column("x.y");
   for (std::size_t i = 0; i < r.t.size(); ++i)
-    if (r.t[i] >= 0.375) {
+    if (r.t[i] > 0.375 + 1e-9) {  // the limit is reached at 0.375 to the root finder's tolerance
       EXPECT_EQ(x[i], 1.0) << "t = " << r.t[i];
     }
   ASSERT_EQ(r.events.size(), 1u);

@@ -15,6 +15,7 @@
 #include "blocksim/model.hpp"
 #include "blocksim/registry.hpp"
 #include "blocksim/simulator.hpp"
+#include "buildable_params.hpp"
 #include "test_support.hpp"
 
 using namespace blocksim;
@@ -519,25 +520,6 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
        "a run-time expression (muParser): no symbolic derivative, differentiated numerically "
        "along the colouring directions"},
   };
-  // Parameters for types whose defaults are not a valid block.
-  const std::map<std::string, Json> minimal = {
-      {"TimeTable", {{"time", {0.0, 1.0}}, {"values", {0.0, 1.0}}}},
-      {"Lookup1D", {{"breakpoints", {0.0, 1.0}}, {"table", {0.0, 1.0}}}},
-      {"Lookup2D",
-       {{"row_breakpoints", {0.0, 1.0}},
-        {"column_breakpoints", {0.0, 1.0}},
-        {"table", {{0.0, 1.0}, {1.0, 2.0}}}}},
-      {"UnitDelay", {{"sample_time", 0.1}}},
-      {"DiscreteTransferFunction", {{"sample_time", 0.1}}},
-      {"DiscreteStateSpace", {{"sample_time", 0.1}}},
-      {"DiscreteIntegrator", {{"sample_time", 0.1}}},
-      {"Fcn", {{"expr", "sin(u) * t"}}},
-      {"FromTable", {{"time", {0.0, 1.0}}, {"values", {0.0, 1.0}}}},
-      {"ToFile", {{"file", "unused.csv"}}},
-      {"ZeroOrderHold", {{"sample_time", 0.1}}},
-      {"RateLimiter", {{"sample_time", 0.1}}},
-      {"Backlash", {{"sample_time", 0.1}}},
-  };
   const std::vector<std::pair<std::string, Json>> variants = {
       {"Gain", {{"k", {{1.0, 0.0}, {0.0, 2.0}}}}},
       {"Integrator", {{"x0", {0.0, 0.0}}, {"upper", 1.0}, {"reset", "either"}}},
@@ -570,13 +552,7 @@ TEST(Partials, EveryRegisteredBlockGivesPartialsOrDependsOnNothing) {
   };
   const Registry& r = default_registry();
   std::vector<std::pair<std::string, Json>> cases;
-  for (const auto& name : r.names()) {
-    const BlockType& t = r.get(name);
-    Json params = t.defaults;
-    if (auto it = minimal.find(name); it != minimal.end())
-      for (const auto& [k, v] : it->second.items()) params[k] = v;
-    cases.push_back({name, params});
-  }
+  for (const auto& name : r.names()) cases.push_back({name, buildable_params(r.get(name))});
   for (const auto& [name, extra] : variants) {
     Json params = r.get(name).defaults;
     for (const auto& [k, v] : extra.items()) params[k] = v;

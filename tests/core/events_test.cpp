@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 
+#include "ball_block.hpp"
 #include "blocksim/block.hpp"
 #include "blocksim/diagram.hpp"
 #include "blocksim/simulator.hpp"
@@ -18,31 +19,8 @@ using namespace blocksim;
 
 namespace {
 
-constexpr double kG = 9.81;
-
-// A ball dropped from h0: h' = v, v' = -g; at h = 0 (falling) v <- -e v.
-class Ball : public Block {
- public:
-  Ball(double h0, double e) : e_(e) {
-    add_output("h", 1, Feedthrough::none());
-    add_states({h0, 0.0});
-    add_zero_crossing("ground", Crossing::Falling);
-  }
-  void calc_output(const Context& ctx, int, double* y) const override { y[0] = ctx.x()[0]; }
-  void calc_derivatives(const Context& ctx, double* dx) const override {
-    dx[0] = ctx.x()[1];
-    dx[1] = -kG;
-  }
-  void calc_zero_crossings(const Context& ctx, double* g) const override { g[0] = ctx.x()[0]; }
-  void on_zero_crossing(int, bool, EventContext& ctx) const override {
-    double* x = ctx.x_mut();
-    x[0] = 0.0;
-    x[1] = -e_ * x[1];
-  }
-
- private:
-  double e_;
-};
+using test_blocks::Ball;
+using test_blocks::kG;
 
 // x' = -m with an ideal relay m = sign(x) switched at x = 0: from x0 = 1 it reaches 0 at t = 1
 // and then chatters (a sliding mode without boundary layer).

@@ -11,6 +11,7 @@
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/errors.hpp"
+#include "linear_response.hpp"
 #include "test_support.hpp"
 
 using namespace blocksim;
@@ -20,20 +21,6 @@ namespace {
 
 constexpr double J = 3.2284e-6, b = 3.5077e-6, L = 2.75e-6, R = 4.0, K = 0.0274;
 const std::vector<double> kDen = {J * L, J* R + b* L, b* R + K* K, 0.0};
-
-// C (sI - A)^-1 B + D of a single-input single-output linear model.
-cd frequency_response(const LinearModel& lm, cd s) {
-  const int n = static_cast<int>(lm.states.size());
-  Eigen::MatrixXcd M = Eigen::MatrixXcd::Identity(n, n) * s;
-  Eigen::VectorXcd B(n), C(n);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) M(i, j) -= lm.A[i * n + j];
-    B(i) = lm.B[i];
-    C(i) = lm.C[i];
-  }
-  const Eigen::VectorXcd x = M.partialPivLu().solve(B);
-  return C.cwiseProduct(x).sum() + cd(lm.D[0]);
-}
 
 cd plant(cd s) { return K / (s * ((J * s + b) * (L * s + R) + K * K)); }
 
@@ -73,7 +60,7 @@ TEST(Linearize, TheDcMotorPlantIsItsTransferFunction) {
   EXPECT_EQ(lm.states[0], "motor[0]");
   EXPECT_EQ(lm.inputs, std::vector<std::string>{"u.y"});
   for (double w : {1.0, 30.0, 188.3, 1e4, 1e6}) {
-    const cd s(0.0, w), g = frequency_response(lm, s);
+    const cd s(0.0, w), g = linear_response(lm, s);
     EXPECT_LT(std::abs(g - plant(s)), 1e-9 * std::abs(plant(s))) << "w = " << w;
   }
 }
@@ -86,7 +73,7 @@ TEST(Linearize, ThePiLoopFromItsReferenceIsTheClosedLoop) {
   EXPECT_EQ(lm.t, 0.01);
   for (double w : {0.5, 50.0, 188.3, 3e3}) {
     const cd s(0.0, w), open = (kp + ki / s) * plant(s), closed = open / (1.0 + open);
-    EXPECT_LT(std::abs(frequency_response(lm, s) - closed), 1e-8 * std::abs(closed)) << w;
+    EXPECT_LT(std::abs(linear_response(lm, s) - closed), 1e-8 * std::abs(closed)) << w;
   }
 }
 
@@ -153,8 +140,8 @@ TEST(Linearize, AnOpenedLoopGivesTheLoopTransfer) {
   const LinearModel plant_only = linearize(Model(d), {"pid.u"}, {"motor.y"}, options(), how);
   for (double w : {0.5, 50.0, 188.3, 3e3}) {
     const cd s(0.0, w), cp = (kp + ki / s) * plant(s);
-    EXPECT_LT(std::abs(frequency_response(loop, s) + cp), 1e-8 * std::abs(cp)) << w;
-    EXPECT_LT(std::abs(frequency_response(plant_only, s) - plant(s)), 1e-8 * std::abs(plant(s)));
+    EXPECT_LT(std::abs(linear_response(loop, s) + cp), 1e-8 * std::abs(cp)) << w;
+    EXPECT_LT(std::abs(linear_response(plant_only, s) - plant(s)), 1e-8 * std::abs(plant(s)));
   }
 }
 
@@ -193,7 +180,7 @@ TEST(Linearize, ADelayBecomesItsPadeApproximation) {
     };
     for (double w : {0.1, 3.0, 30.0, 300.0}) {
       const cd s(0.0, w), want = poly(num, s) / poly(den, s) / s;
-      EXPECT_LT(std::abs(frequency_response(lm, s) - want), 1e-10 * std::abs(want))
+      EXPECT_LT(std::abs(linear_response(lm, s) - want), 1e-10 * std::abs(want))
           << "order " << order << ", w = " << w;
     }
   }

@@ -246,7 +246,7 @@ TEST(SimOptionsCheck, EveryBadValueNamesItsSetting) {
       {"atol", [](SimOptions& o) { o.atol = -1; }, "must be >= 0, got -1"},
       {"atol", [&](SimOptions& o) { o.atol = inf; }, "got inf"},
       {"atol", [&](SimOptions& o) { o.atol = nan; }, "got nan"},
-      {"max_step", [](SimOptions& o) { o.max_step = -1; }, "must be >= 0, got -1"},
+      {"max_step", [](SimOptions& o) { o.max_step = -2; }, "must be >= 0 or \"auto\", got -2"},
       {"max_step", [&](SimOptions& o) { o.max_step = inf; }, "must be finite, got inf"},
       {"initial_step", [](SimOptions& o) { o.initial_step = -0.1; }, "got -0.1"},
       {"initial_step", [&](SimOptions& o) { o.initial_step = nan; }, "got nan"},

@@ -29,6 +29,9 @@ SimOptions all_changed() {
   o.log = {"c.y"};
   o.max_consecutive_events = 7;
   o.min_event_gap = 1e-12;
+  o.zeno_events = 9;
+  o.zeno_max_ratio = 0.9;
+  o.zeno_shrink = 1e-4;
   o.max_samples = 99;
   o.timeout = 5;
   return o;

@@ -150,6 +150,7 @@ TEST(SolverErrors, MaxStepsStopsTheRun) {
   fast.connect("s.y", "i.u");
   SimOptions o2;
   o2.t_end = 1.0;
+  o2.max_step = 0;  // unlimited: "auto" alone would need 50 steps, refused before the first
   o2.max_steps = 10;
   EXPECT_THROW_MSG(simulate(fast, o2), SolverError, "reached max_steps = 10", "raise max_steps");
 }

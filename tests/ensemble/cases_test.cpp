@@ -50,6 +50,12 @@ TEST(CasesValues, ListsScalarsAndExpressions) {
   EXPECT_EQ(parse_values("-1.5e3"), std::vector<Json>{-1500.0});
   EXPECT_EQ(parse_values(" 2*Kp "), std::vector<Json>{"2*Kp"});
   EXPECT_EQ(parse_values("[\"Kp\", 3]"), (std::vector<Json>{"Kp", 3}));
+  // One value reads as run's --set reads it: JSON, else the text (for a text parameter).
+  EXPECT_EQ(parse_values("none"), std::vector<Json>{"none"});
+  EXPECT_EQ(parse_values("\"+-\""), std::vector<Json>{"+-"});
+  EXPECT_EQ(parse_values("true"), std::vector<Json>{true});
+  EXPECT_EQ(parse_values("[\"u > 0 ? 1 : -1\"]"), std::vector<Json>{"u > 0 ? 1 : -1"});
+  EXPECT_THROW_MSG(parse_values("null"), ParamError, "null");
 }
 
 TEST(CasesValues, MalformedRefused) {
@@ -287,6 +293,13 @@ TEST(CasesCsv, ErrorsNameTheLine) {
   EXPECT_THROW_MSG(parse_case_csv("a,b\n1,2\n# c\n3\n", "f.csv"), ParamError,
                    "f.csv:4:", "1 values but 2 columns");
   EXPECT_THROW_MSG(parse_case_csv("a,b\n1,2,3\n", "f.csv"), ParamError, "f.csv:2:", "3 values");
+  // Text in double quotes and true/false are values (for text and boolean parameters).
+  const auto text = parse_case_csv("aw,flag,k\n\"none\",true,1\n\"+-\", false ,2\n", "f.csv");
+  EXPECT_EQ(text.rows[0], (std::vector<Json>{"none", true, 1.0}));
+  EXPECT_EQ(text.rows[1], (std::vector<Json>{"+-", false, 2.0}));
+  EXPECT_THROW_MSG(parse_case_csv("a\nnone\n", "f.csv"), ParamError,
+                   "f.csv:2:", "text in double quotes");
+  EXPECT_THROW_MSG(parse_case_csv("a\n\"unclosed\n", "f.csv"), ParamError, "f.csv:2:");
   EXPECT_THROW_MSG(parse_case_csv("a,b\n1,x\n", "f.csv"), ParamError, "f.csv:2: parameter \"b\"",
                    "\"x\" is not a finite number");
   EXPECT_THROW_MSG(parse_case_csv("a,b\n1,\n", "f.csv"), ParamError, "f.csv:2:", "\"\" is not");

@@ -131,6 +131,7 @@ TEST(Ensemble, ASolverFailureKeepsThePartialTrace) {
   EnsembleSpec spec = e1_spec(1);
   DiagramFile g = f;
   g.options.max_steps = 40;  // every case runs out of steps part way
+  g.options.max_step = 0;    // (under "auto", 40 steps would be refused before the first)
   const EnsembleResult r = run_ensemble(g, c, spec);
   ASSERT_EQ(r.status[0], CaseStatus::Failed);
   EXPECT_NE(r.message[0].find("steps"), std::string::npos) << r.message[0];

@@ -310,7 +310,9 @@ def test_a_long_broken_parameter_chain_costs_linear_time(cli, tmp_path):
     elapsed = time.monotonic() - start
     assert r.returncode == 2
     assert "chain.json:/parameters/a0: " in r.stderr and "chain of more than 256" in r.stderr
-    assert elapsed < 20, elapsed  # about 3 s; walking the chain again per name took minutes
+    # About 3 s on an idle machine (20 s seen with a build beside it); walking the chain again
+    # per name took minutes.
+    assert elapsed < 60, elapsed
 
 
 def test_many_misspelt_names_over_many_blocks_cost_linear_time(cli, tmp_path):

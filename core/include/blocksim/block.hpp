@@ -19,6 +19,9 @@
 namespace blocksim {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// Block::linearization_delay() of a block with a history of its own, and of a quantiser.
+inline constexpr double kLinearizationHistory = -1.0;
+inline constexpr double kLinearizationSteps = -2.0;
 
 // Which inputs an output depends on at the same instant (direct feedthrough). all() means every
 // input of the block, also those declared after the output.
@@ -134,10 +137,13 @@ class Block {
   // Called with the inputs evaluated, like calc_output; a mode (e.g. a Saturation's) selects
   // the branch, as it does for the outputs.
   virtual void calc_partials(const Context& ctx, double* values) const;
-  // Linearisation of blocks that read the past: T > 0 for a pure delay, every output element
-  // k being input element k at t - T (blocksim::linearize replaces it by a Pade approximation
-  // of a chosen order); -1 for another kind of history, which has no such approximation
-  // (refused); 0, the default, for blocks whose partials tell everything.
+  // Linearisation of blocks whose partials do not tell the whole story: T > 0 for a pure
+  // delay, every output element k being input element k at t - T (blocksim::linearize replaces
+  // it by a Pade approximation of a chosen order); kLinearizationHistory (-1) for another kind
+  // of history, which has no such approximation (refused); kLinearizationSteps (-2) for an
+  // output that follows its input in steps (a quantiser: its zero slope between steps is no
+  // useful linearisation; refused by linearize, not by trim); 0, the default, for blocks whose
+  // partials tell everything.
   virtual double linearization_delay() const { return 0.0; }
 
   // --- Behaviour, called by the engine ---

@@ -19,13 +19,28 @@ namespace blocksim {
 
 inline constexpr int kDiagramFormatVersion = 1;
 
-// "--set name=value": a diagram parameter ("Kp") or a block parameter ("pid.kp"). The value is
-// JSON when it parses as JSON, otherwise an expression string.
+// A value set by name from outside a file: a diagram parameter ("Kp") or a block parameter
+// ("pid.kp"), from --set, load(overrides=), simulate(params=) or a sweep's cases. Every one is
+// read as a file's "params" entry is (evaluate_param): a numeric kind (number, integer, vector,
+// matrix) evaluates expression strings of the diagram's parameters ("2*a"); a text kind (a
+// string such as a Fcn's expr or a Sum's signs, a choice such as anti_windup, a file name), a
+// boolean and a list of strings take the value as it is.
 struct Override {
   std::string target;
   Json value;
 };
-Override parse_override(const std::string& text);  // throws ParamError
+// A value given as text (the command line's --set, a sweep's single value): JSON when it reads
+// as JSON (2.5, [1, 2], true, "text"), otherwise the text itself as a string, which a text
+// parameter takes as it is and a numeric one evaluates as an expression.
+Json value_from_text(const std::string& text);
+// "NAME=VALUE" -> {NAME, value_from_text(VALUE)}; throws ParamError without a '='.
+Override parse_override(const std::string& text);
+// Sets `o` ("block.param") on `diagram` as loading a file with it would: the value evaluated
+// for the parameter's kind with the diagram's evaluated parameter table `parameters`, then
+// Diagram::set_params (which checks it: a bad choice names the block, the parameter and the
+// choices). Throws Error; a subsystem's or custom block's parameters cannot be set.
+void set_block_parameter(Diagram& diagram, const Json& parameters, const Override& o,
+                         const Registry& registry = default_registry());
 
 // What loading does with a diagram's "plugins" list. Plugins are code: nothing is executed
 // without the user's consent.

@@ -26,6 +26,11 @@ namespace blocksim {
 
 using Json = nlohmann::json;
 
+// The value of a number parameter set to "auto" (check::automatic): a setting that the engine
+// works out from others (max_step). Negative, so never a value of the nonnegative settings
+// that take it.
+inline constexpr double kAutomatic = -1.0;
+
 enum class ParamKind { Number, Integer, Boolean, String, Vector, Matrix, Strings };
 const char* to_string(ParamKind kind);
 
@@ -35,6 +40,7 @@ struct ParamCheck {
   double hi = std::numeric_limits<double>::infinity();
   bool lo_open = false, hi_open = false;
   bool allow_infinite = false;       // numbers: accept "inf"/"-inf"
+  bool automatic = false;            // numbers: accept "auto", held as kAutomatic
   std::vector<std::string> choices;  // strings: allowed values (empty = any)
   std::string describe() const;      // "> 0", "in [0, 1]", "one of a, b"
 };
@@ -48,6 +54,8 @@ ParamCheck width();                              // a port width: [1, kMaxPortWi
 ParamCheck open_interval(double lo, double hi);  // lo < x < hi
 ParamCheck extended();  // any number including +-inf (e.g. saturation limits)
 ParamCheck one_of(std::vector<std::string> choices);
+// `c`, and also the text "auto" (held as kAutomatic).
+ParamCheck automatic(ParamCheck c);
 }  // namespace check
 
 // Type-erased description of one parameter; `assign` and `read` act on a Params struct.
@@ -93,9 +101,13 @@ class ParamTable {
         [m](void* p, const Json& v, const std::string& n, const ParamCheck& ck) {
           static_cast<P*>(p)->*m = param_value::to_number(n, v, ck);
         },
-        [m](const void* p) { return param_value::from_number(static_cast<const P*>(p)->*m); },
+        [m, c](const void* p) {
+          const double x = static_cast<const P*>(p)->*m;
+          return c.automatic && x == kAutomatic ? Json("auto") : param_value::from_number(x);
+        },
         [m](const void* p, const std::string& n, const ParamCheck& ck) {
-          param_value::to_number(n, Json(static_cast<const P*>(p)->*m), ck);
+          const double x = static_cast<const P*>(p)->*m;
+          if (!(ck.automatic && x == kAutomatic)) param_value::to_number(n, Json(x), ck);
         });
   }
   // int, or long for counts that may exceed int (at most 1e15).

@@ -60,6 +60,16 @@ class Registry {
   // The aliases of a type, sorted.
   std::vector<std::string> aliases_of(const std::string& type) const;
 
+  // A name users write that is no type here (Simulink's "Delay", "Goto", "Subtract"):
+  // `text` becomes the hint of the unknown-type error, naming the block meant and why. Names
+  // compare by spelling_key(), so "Band-Limited White Noise" also finds "BandLimitedWhiteNoise".
+  // Throws DiagramError for a registered type's or alias's name.
+  void hint(const std::string& name, std::string text);
+  // The hint for an unknown type `name`: its registered hint(); else, when it is a type's or an
+  // alias's name spelt with spaces, hyphens or another case ("Zero-Order Hold", "Transfer
+  // Fcn"), that type; else the closest types and aliases ("did you mean").
+  std::string unknown_type_hint(const std::string& name) const;
+
   bool contains(const std::string& name) const {
     return types_.count(name) != 0 || aliases_.count(name) != 0;
   }
@@ -70,7 +80,12 @@ class Registry {
  private:
   std::map<std::string, BlockType> types_;
   std::map<std::string, std::string> aliases_;  // alias -> type
+  std::map<std::string, std::string> hints_;    // spelling_key(name) -> hint
 };
+
+// A name as names are compared for hints: its letters and digits, in lower case
+// ("Zero-Order Hold" -> "zeroorderhold", "Coulomb & Viscous Friction" -> "coulombviscousfriction").
+std::string spelling_key(const std::string& name);
 
 // The process-wide registry: Inport, Outport and every built-in block. Declared by the engine,
 // defined by the block library (blocks/src/builtin.cpp), so that the engine names no block type.

@@ -36,7 +36,10 @@ struct SimOptions {
   AlgebraicLoops algebraic_loops = AlgebraicLoops::Error;
   double rtol = 1e-6;
   double atol = 1e-8;
-  double max_step = 0.0;      // 0: unlimited (blocks may still limit it)
+  // Largest solver step: kAutomatic ("auto", the default) is (t_end - t_start) / 50, as in
+  // Simulink, so that no switch without a zero crossing can hide inside one step; 0: unlimited
+  // (blocks may still limit it).
+  double max_step = kAutomatic;
   double initial_step = 0.0;  // 0: chosen by CVODE
   long max_steps = 5000000;   // internal steps in the whole run
   // Logging: output_times if given, else every output_step, else at every internal step.
@@ -49,6 +52,13 @@ struct SimOptions {
   // max(1,|t|)) after the previous, stop the run.
   int max_consecutive_events = 1000;
   double min_event_gap = 1e-10;
+  // Zeno guard (accumulating events, run_guards.hpp): the last zeno_events events of one zero
+  // crossing (in one direction) whose gaps shrink by a constant ratio of at most
+  // zeno_max_ratio, once the gaps have shrunk to zeno_shrink of the first gap of the sequence,
+  // stop the run, naming the block and the predicted accumulation time (0 events: off).
+  int zeno_events = 6;
+  double zeno_max_ratio = 0.99;
+  double zeno_shrink = 1e-3;
   // Most rows a run logs: the output grid is checked against it before the run, every-step and
   // event logging stop the run (SolverError, partial result kept) when they reach it.
   long max_samples = 10000000;
@@ -87,5 +97,7 @@ void check_sim_options(const SimOptions& options);
 // Rows the output grid will have (output_times in [t_start, t_end], or every output_step), as a
 // double so that absurd settings do not overflow; 0 when neither is given (every-step logging).
 double output_sample_count(const SimOptions& options);
+// The step limit max_step sets (0: none): its value, or (t_end - t_start) / 50 for "auto".
+double max_step_limit(const SimOptions& options);
 
 }  // namespace blocksim

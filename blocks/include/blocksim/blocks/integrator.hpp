@@ -10,18 +10,22 @@
 // another block's event (e.g. a Step reversing u while held).
 //
 // Reset (reset = "rising" / "falling" / "either"): an extra input `reset`; on an edge of it every
-// element is set back to x0. An edge is the reset signal changing between r > 0 and r <= 0
-// (rising: to r > 0, falling: to r <= 0), found by the zero crossing "reset" when r moves
-// continuously and by a refresh at the event when r jumps (a Step or Pulse). y does not feed
-// through from `reset`: the new state shows from the reset instant on.
+// element is set back to x0, or with reset_to = "input" to the extra input `x_reset` as it is
+// at the edge (Simulink's external initial condition: x <- -e v at a bounce). An edge is the reset
+// signal changing between r > 0 and r <= 0 (rising: to r > 0, falling: to r <= 0), found by the
+// zero crossing "reset" when r moves continuously and by a refresh at the event when r jumps (a
+// Step or Pulse). y does not feed through from `reset` or `x_reset`: the new state shows from the
+// reset instant on.
 //
 // Partials: dy/dx = 1; d(dx/dt)/du = 1 while free, 0 while held at a limit (the mode);
-// none from `reset` (its edges are events).
+// none from `reset` and `x_reset` (their edges are events).
 //
-// | ports   | inputs: u (width), reset (1; only when reset != "none");                  |
+// | ports   | inputs: u (width), reset (1; only when reset != "none"), x_reset (width;  |
+// |         | only when reset_to = "input");                                             |
 // |         | outputs: y (width, no feedthrough)                                         |
 // | params  | x0: vector = [0] (its length sets the width); lower = -inf, upper = inf     |
 // |         | (lower < upper, x0 within); reset: "none" / "rising" / "falling" / "either" |
+// |         | reset_to: "x0" / "input" (needs a reset)                                    |
 // | states  | continuous: x (width); discrete: mode per element (with limits),            |
 // |         | reset side r > 0 (with reset)                                                |
 #pragma once
@@ -44,6 +48,7 @@ class Integrator : public Block {
     double lower = -kInfinity;
     double upper = kInfinity;
     std::string reset = "none";
+    std::string reset_to = "x0";
   };
   static const ParamTable<Params>& param_table();
   explicit Integrator(const Params& p);
@@ -70,7 +75,8 @@ class Integrator : public Block {
   bool has_lower_, has_upper_, limited_;
   int per_;  // limit zero crossings per element
   Reset reset_;
-  int side_;  // index of the reset side in xd()
+  int side_;              // index of the reset side in xd()
+  int reset_input_ = -1;  // the input `x_reset` (reset_to = "input"), or -1
 };
 
 }  // namespace blocksim

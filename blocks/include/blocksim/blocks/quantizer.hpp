@@ -9,7 +9,9 @@
 // at another block's event, the level is round(u / q) with halves away from zero (as C's round
 // and Simulink's Quantizer: 0.25 with q = 0.5 gives 0.5, -0.25 gives -0.5).
 //
-// Partials: none (y is piecewise constant; dy/du = 0 between steps): an empty pattern.
+// Partials: none (y is piecewise constant; dy/du = 0 between steps): an empty pattern. Refused
+// by linearize (linearization_delay() = kLinearizationSteps): its zero slope would cut every
+// loop through it; Simulink's "treat as gain when linearizing" is a Gain of 1 in its place.
 //
 // | ports   | inputs: u (width); outputs: y (width)                           |
 // | params  | interval = 0.5 (> 0); width = 1                                  |
@@ -33,6 +35,7 @@ class Quantizer : public ModeBlock {
   explicit Quantizer(const Params& p);
   void calc_output(const Context& ctx, int port, double* y) const override;
   void calc_zero_crossings(const Context& ctx, double* g) const override;
+  double linearization_delay() const override { return kLinearizationSteps; }
 
  private:
   void update_modes(EventContext& ctx, bool keep) const override;

@@ -34,9 +34,10 @@ using Axes = std::vector<std::pair<std::string, std::vector<Json>>>;
 //                       number in [1, kMaxCases], n == 1 -> [a]. a > b runs downward.
 //   "[12, 14.5, 16]" -> a non-empty JSON list, one element per case (an array-valued case is
 //                       written [[1,2,1],[1,3,3,1]]); null elements are refused.
-//   "5" or "2*Kp"    -> one value: the JSON number if the text is one (5 stays an integer),
-//                       else the text kept as a string (an expression for the loader).
-// Any text with ':' outside a list is a range.
+//   "5", "2*Kp", "none", true -> one value, read as run's --set reads it (value_from_text):
+//                       JSON if the text is JSON (5 stays an integer), else the text as a
+//                       string (an expression for a numeric parameter, text for a text one).
+// Any text with ':' outside a list is a range (a text value with ':' goes in a list: ["a:b"]).
 std::vector<Json> parse_values(const std::string& text);
 
 // Cartesian product: every combination, the first axis varying slowest (nested loops,
