@@ -37,7 +37,7 @@ add_library(blocksim SHARED
   src/rebind.cpp
   src/jacobian_structure.cpp
   src/jacobian.cpp
-  src/read_file.cpp
+  src/files.cpp
   src/parquet_writer.cpp
   src/result_files.cpp
   src/snapshot.cpp

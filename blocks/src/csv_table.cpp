@@ -2,10 +2,10 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 
 namespace blocksim::support {
 namespace {
@@ -23,14 +23,6 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-// At most 40 characters of a field for a message, non-printable ones as '?'.
-std::string printable(const std::string& f) {
-  std::string out = f.substr(0, 40);
-  for (char& c : out)
-    if (static_cast<unsigned char>(c) < 32 || static_cast<unsigned char>(c) > 126) c = '?';
-  return out;
-}
-
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string::npos) return "";
@@ -40,17 +32,17 @@ std::string trim(const std::string& s) {
 }  // namespace
 
 CsvTable read_csv_table(const std::string& path, const char* param) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParamError(param, "cannot open \"" + path + "\"");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(in.tellg());
-  if (size > kMaxBytes)
-    throw ParamError(param,
-                     "\"" + path + "\" is larger than 64 MiB (" + std::to_string(size) + " bytes)");
-  in.seekg(0);
+  std::string text;
+  const std::string why = read_regular_file(path, kMaxBytes, text);
+  const std::string shown = "\"" + excerpt(path, 200) + "\"";
+  if (!why.empty()) throw ParamError(param, "cannot read " + shown + ": " + why);
+  // Messages quote at most 12 characters of a field, and no header name: the file may be
+  // anything (a token, a password file), and is not the user's to print.
   auto fail = [&](std::size_t line, const std::string& what) {
-    return ParamError(param, "\"" + path + "\" line " + std::to_string(line) + ": " + what);
+    return ParamError(param, shown + " line " + std::to_string(line) + ": " + what);
   };
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte-order mark
+  std::istringstream in(std::move(text));
   CsvTable t;
   std::vector<double> values;
   std::string line;
@@ -65,7 +57,7 @@ CsvTable read_csv_table(const std::string& path, const char* param) {
         const std::string name = trim(f);
         if (name.empty()) throw fail(number, "a column has no name (header row expected)");
         for (const auto& h : t.header)
-          if (h == name) throw fail(number, "column \"" + name + "\" appears twice");
+          if (h == name) throw fail(number, "a column name appears twice");
         t.header.push_back(name);
       }
       continue;
@@ -79,12 +71,12 @@ CsvTable read_csv_table(const std::string& path, const char* param) {
       char* end = nullptr;
       const double x = f.empty() ? NAN : std::strtod(f.c_str(), &end);
       if (f.empty() || end != f.c_str() + f.size() || !std::isfinite(x))  // all of it
-        throw fail(number, "field " + std::to_string(j + 1) + " (\"" + printable(f) +
+        throw fail(number, "field " + std::to_string(j + 1) + " (\"" + excerpt(f, 12) +
                                "\") is not a finite number");
       values.push_back(x);
     }
   }
-  if (t.header.empty()) throw ParamError(param, "\"" + path + "\" is empty (no header row)");
+  if (t.header.empty()) throw ParamError(param, shown + " is empty (no header row)");
   const auto cols = static_cast<Eigen::Index>(t.header.size());
   t.data = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       values.data(), static_cast<Eigen::Index>(rows), cols);

@@ -1,5 +1,6 @@
 #include "blocksim/blocks/from_table.hpp"
 
+#include "blocksim/files.hpp"
 #include "csv_table.hpp"
 #include "lookup_axis.hpp"
 
@@ -13,8 +14,9 @@ const ParamTable<FromTable::Params>& FromTable::param_table() {
           .vector("time", &Params::time, "s", "times, strictly increasing (or use file)")
           .matrix("values", &Params::values, "", "one row per time, one column per element")
           .string("file", &Params::file,
-                  "CSV file with a header row t,name1,...: instead of time and values (relative "
-                  "to the current directory)")
+                  "CSV file with a header row t,name1,...: instead of time and values (a "
+                  "relative path starts at the diagram's folder)",
+                  check::input_file())
           .string("interpolation", &Params::interpolation,
                   "between times: linear, or zoh (hold each row until the next time)",
                   check::one_of({"linear", "zoh"}))
@@ -31,11 +33,13 @@ FromTable::FromTable(const Params& p)
   if (!p.file.empty()) {
     if (!time.empty() || values_.size() != 0)
       throw ParamError("file", "give either file or time and values, not both");
+    declare_file_read(p.file, "file");
     const auto csv = support::read_csv_table(p.file, "file");
     if (csv.header.size() < 2 || csv.header[0] != "t")
-      throw ParamError("file", "\"" + p.file + "\": the header must be t,name1,... (got " +
-                                   std::to_string(csv.header.size()) + " columns, the first \"" +
-                                   csv.header[0] + "\")");
+      throw ParamError("file", "\"" + excerpt(p.file, 200) +
+                                   "\": the header must be t,name1,... (got " +
+                                   std::to_string(csv.header.size()) + " columns" +
+                                   (csv.header[0] == "t" ? "" : ", the first not named t") + ")");
     time.assign(csv.data.col(0).data(), csv.data.col(0).data() + csv.data.rows());
     values_ = csv.data.rightCols(csv.data.cols() - 1);
   }

@@ -15,6 +15,13 @@ LinearSystem realize_transfer_function(std::vector<double> num, const std::vecto
                      "write den in descending powers of " + var + " without leading zeros");
   while (num.size() > 1 && num[0] == 0.0) num.erase(num.begin());
   if (num.empty()) throw ParamError("num", "must have at least one coefficient");
+  // The realisation is a dense n x n matrix: checked before it is made.
+  if (den.size() > kMaxTransferFunctionOrder + 1)
+    throw ParamError("den",
+                     "order " + std::to_string(den.size() - 1) + " is beyond the limit of " +
+                         std::to_string(kMaxTransferFunctionOrder),
+                     "a model this large belongs in a StateSpace block, or in several smaller "
+                     "transfer functions in series");
   const int n = static_cast<int>(den.size()) - 1;
   const int m = static_cast<int>(num.size()) - 1;
   if (m > n)

@@ -7,11 +7,11 @@
 #include "analysis_commands.hpp"
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/linearize.hpp"
 #include "blocksim/snapshot.hpp"
 #include "blocksim/trim.hpp"
@@ -24,6 +24,7 @@ struct Common {
   std::string file, initial_state, out;
   std::vector<std::string> sets, sims;
   bool json = false;
+  OutputFolder folder;
 };
 
 void add_common(CLI::App* cmd, Common& c) {
@@ -31,15 +32,19 @@ void add_common(CLI::App* cmd, Common& c) {
   cmd->add_option("--set", c.sets, "override: NAME=VALUE or BLOCK.PARAM=VALUE");
   cmd->add_option("--sim", c.sims, "simulation setting: SETTING=VALUE");
   cmd->add_option("--initial-state", c.initial_state,
-                  "start from a snapshot (run --save-state, trim --save-state)");
+                  "start from a snapshot (run --save-state, trim --save-state)")
+      ->check(non_empty_path());
   cmd->add_flag("--json", c.json, "print JSON");
-  cmd->add_option("--out", c.out, "write the JSON to this file");
+  cmd->add_option("--out", c.out, "write the JSON to this file")->check(non_empty_path());
+  c.folder.add_flags(cmd);
 }
 
 DiagramFile load(const Common& c) {
   LoadOptions load;
   for (const auto& s : c.sets) load.overrides.push_back(parse_override(s));
   DiagramFile df = load_for_run(c.file, load, parse_settings(c.sims), c.initial_state);
+  c.folder.apply(df.options);
+  if (!c.out.empty()) check_output_path(c.out);  // before the work, not after
   df.options.interrupt = [] { return g_interrupted != 0; };
   catch_sigint();
   return df;
@@ -48,9 +53,7 @@ DiagramFile load(const Common& c) {
 void emit(const Common& c, const Json& j) {
   if (c.json) std::cout << j.dump(2) << "\n";
   if (c.out.empty()) return;
-  std::ofstream f(c.out);
-  f << j.dump(2) << "\n";
-  if (!f) throw Error("cannot write \"" + c.out + "\"", "check that the folder exists");
+  write_text_file(c.out, j.dump(2) + "\n");
 }
 
 Json rows(const std::vector<double>& v, std::size_t r, std::size_t cols) {
@@ -134,6 +137,7 @@ struct TrimArgs {
 
 int run_trim(const TrimArgs& a) {
   const DiagramFile df = load(a.common);
+  if (!a.save_state.empty()) check_output_path(a.save_state);  // before the work, not after
   TrimOptions t;
   auto pairs = [](const std::vector<std::string>& given, const char* flag, const char* what) {
     std::vector<std::pair<std::string, double>> out;
@@ -158,9 +162,9 @@ int run_trim(const TrimArgs& a) {
     std::printf("%s: %s after %d iterations (largest scaled residual %.3g)\n",
                 r.ok ? "trimmed" : "NOT trimmed", r.message.c_str(), r.iterations, r.residual);
     for (std::size_t i = 0; i < r.states.size(); ++i)
-      std::printf("  %-24s = %.15g\n", r.states[i].c_str(), r.x[i]);
+      std::printf("  %-24s = %s\n", r.states[i].c_str(), format_number(r.x[i], 15).c_str());
     for (std::size_t i = 0; i < r.free.size(); ++i)
-      std::printf("  %-24s = %.15g (free)\n", r.free[i].c_str(), r.u[i]);
+      std::printf("  %-24s = %s (free)\n", r.free[i].c_str(), format_number(r.u[i], 15).c_str());
     for (const auto& u : r.unmet) std::printf("  not met: %s\n", u.c_str());
     for (const auto& u : r.inconsistent) std::printf("  inconsistent: %s\n", u.c_str());
   }
@@ -208,7 +212,8 @@ std::function<int()> add_analysis_commands(CLI::App& app) {
                  "STATE=VALUE: dx/dt of a state (\"block\" or \"block[i]\"), else 0 (repeatable)");
   tc->add_option("--tolerance", tr->tolerance, "on every equation, relative to its terms");
   tc->add_option("--max-iterations", tr->max_iterations, "Gauss-Newton iterations at most");
-  tc->add_option("--save-state", tr->save_state, "write the operating point (a snapshot)");
+  tc->add_option("--save-state", tr->save_state, "write the operating point (a snapshot)")
+      ->check(non_empty_path());
 
   return [=]() -> int {
     if (*lc) return run_linearize(*lin, lc->count("--at") > 0);

@@ -2,6 +2,7 @@
 // handling and the --sim settings.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <memory>
 #include <string>
@@ -33,6 +34,32 @@ inline void catch_sigint() {
   sa.sa_flags = SA_RESETHAND;
   sigaction(SIGINT, &sa, nullptr);
 }
+
+// A path option's check: "--out ''" is an error, not "no output".
+inline const CLI::Validator& non_empty_path() {
+  static const CLI::Validator v(
+      [](std::string& s) { return s.empty() ? std::string("the path is empty") : std::string(); },
+      "PATH");
+  return v;
+}
+
+// --out-dir DIR and --overwrite, on every command that runs a diagram: where files the diagram
+// writes (ToFile) go, and whether they may replace existing files. Only the user sets them.
+struct OutputFolder {
+  std::string dir;
+  bool overwrite = false;
+  void add_flags(CLI::App* cmd) {
+    cmd->add_option("--out-dir", dir,
+                    "folder for the files the diagram writes (ToFile); default: the current one")
+        ->check(non_empty_path());
+    cmd->add_flag("--overwrite", overwrite,
+                  "let the diagram replace existing files in the output folder");
+  }
+  void apply(SimOptions& o) const {
+    o.out_dir = dir;
+    o.overwrite = overwrite;
+  }
+};
 
 // "--sim rtol=1e-9": the value is JSON when it parses as JSON, else a string ("--sim
 // solver=adams").

@@ -27,6 +27,7 @@
 #include "blocksim/describe.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/plugin.hpp"
 #include "blocksim/simulator.hpp"
 #include "blocksim/snapshot.hpp"
@@ -83,6 +84,7 @@ struct RunArgs {
   Json settings;
   bool quiet = false, allow_plugins = false;
   int gzip = 0;  // gzip level of an .h5 result
+  OutputFolder folder;
 };
 
 // "--x0 motor=[0,1]" or "--x0 lag=0.5": a block's whole initial state vector.
@@ -104,10 +106,11 @@ std::vector<std::pair<std::string, std::vector<double>>> parse_x0(
 }
 
 // Writes the run's final state for --save-state (after a success or an interruption).
-void save_state(const Result* r, const std::string& path) {
+void save_state(const Result* r, const std::string& path, bool quiet) {
   if (path.empty() || !r || !r->final_state) return;
   save_snapshot(*r->final_state, path);
-  std::fprintf(stderr, "saved the state at t = %.16g to %s\n", r->final_state->t, path.c_str());
+  if (!quiet)
+    std::fprintf(stderr, "saved the state at t = %.16g to %s\n", r->final_state->t, path.c_str());
 }
 
 // The diagram's settings, then --sim SETTING=VALUE, read and checked by the settings' table
@@ -122,14 +125,16 @@ int run(const RunArgs& a) {
   if (!a.quiet)
     for (const auto& n : df.notes) std::fprintf(stderr, "note: %s\n", n.c_str());
   df.options.x0 = parse_x0(a.x0);
+  a.folder.apply(df.options);
   check_sim_options(df.options);
+  if (!a.save_state.empty()) check_output_path(a.save_state);  // before the run, not after
   if (!a.quiet) df.options.progress = progress_bar(df.options.t_start, df.options.t_end);
   df.options.interrupt = [] { return g_interrupted != 0; };
   catch_sigint();
   try {
     const Result r = df.model ? simulate(*df.model, df.options) : simulate(df.diagram, df.options);
     if (!out.empty()) write_result(r, out, a.gzip);
-    save_state(&r, a.save_state);
+    save_state(&r, a.save_state, a.quiet);
     if (!a.quiet)
       std::fprintf(
           stderr, "%s: t = [%g, %g], %zu samples, %ld steps, %ld RHS evaluations, %ld events%s%s\n",
@@ -140,13 +145,50 @@ int run(const RunArgs& a) {
   } catch (const Interrupted& e) {
     std::fprintf(stderr, "\n%s\n", e.what());  // "interrupted at t = ..."
     write_partial(e, out, a.gzip, "interruption");
-    save_state(e.partial_result().get(), a.save_state);
+    save_state(e.partial_result().get(), a.save_state, a.quiet);
     return kInterrupted;
   } catch (const SolverError& e) {
     std::fprintf(stderr, "\nsimulation failed: %s\n", e.what());
     write_partial(e, out, a.gzip, "failure");
     return kSimulationFailed;
   }
+}
+
+// True when the name resolves once overwriting is allowed (so its only problem is that it
+// exists).
+bool resolve_quietly(const OutputFolder& folder, const std::string& name) {
+  try {
+    resolve_output_name(folder.dir, name, 0, true);
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
+}
+
+// validate: the files a run of the model would read and write, each checked without opening
+// it. False when a run would refuse one (an existing file only with a note: --overwrite).
+bool list_files(const Model& m, const OutputFolder& folder) {
+  bool ok = true;
+  for (const auto& fb : m.blocks())
+    for (const Block::FileUse& f : fb.block->files()) {
+      const std::string who = describe_block(fb.path, fb.type) + ", " + f.param;
+      if (!f.write) {  // read while loading: it is there and fits
+        std::printf("  reads %s (%s): ok\n", excerpt(f.path, 200).c_str(), who.c_str());
+        continue;
+      }
+      std::string status = "ok";
+      try {
+        resolve_output_name(folder.dir, f.path, 0, folder.overwrite);
+      } catch (const Error& e) {
+        const bool exists = !folder.overwrite && resolve_quietly(folder, f.path);
+        status = exists ? "exists: a run replaces it only with --overwrite" : e.what();
+        if (!exists) ok = false;
+      }
+      std::printf("  writes %s in %s (%s): %s\n", excerpt(f.path, 200).c_str(),
+                  folder.dir.empty() ? "the current folder" : excerpt(folder.dir, 200).c_str(),
+                  who.c_str(), status.c_str());
+    }
+  return ok;
 }
 
 // Repeatable flags take one value per occurrence ("--set A=1 --set B=2"), so that a flag
@@ -161,6 +203,9 @@ void one_value_per_flag(CLI::App& app) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file size limit (ulimit -f) makes a too-large write fail with EFBIG, which is reported,
+  // instead of killing the process with SIGXFSZ.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"blocksim: block-diagram simulation with SUNDIALS CVODE"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("blocksim ") + BLOCKSIM_VERSION);
@@ -182,23 +227,32 @@ int main(int argc, char** argv) {
   TableFlags sim_flags(run_cmd, sim_option_table());
   double dt = 0;
   run_cmd->add_option("--dt", dt, "the output step (--output-step) [s]");
-  run_cmd->add_option("--out", run_args.out,
-                      "write results: .csv, .json, .parquet, .npz or .h5/.hdf5 (by extension)");
+  run_cmd
+      ->add_option("--out", run_args.out,
+                   "write results: .csv, .json, .parquet, .npz or .h5/.hdf5 (by extension)")
+      ->check(non_empty_path());
+  run_args.folder.add_flags(run_cmd);
   run_cmd->add_option("--gzip", run_args.gzip, "compress an .h5/.hdf5 result: gzip level 1-9")
       ->check(CLI::Range(0, 9));
   run_cmd->add_option("--log", log, "signals to log (\"block.port\" or \"block\")");
   run_cmd->add_flag("-q,--quiet", run_args.quiet, "no progress or summary");
   run_cmd->add_flag("--allow-plugins", run_args.allow_plugins,
                     "load the plugin libraries the diagram lists (they run code: trust them)");
-  run_cmd->add_option("--save-state", run_args.save_state,
-                      "write the final state (a snapshot, JSON) to continue from later");
-  run_cmd->add_option("--initial-state", run_args.initial_state,
-                      "start from a snapshot (--save-state), at its time");
+  run_cmd
+      ->add_option("--save-state", run_args.save_state,
+                   "write the final state (a snapshot, JSON) to continue from later")
+      ->check(non_empty_path());
+  run_cmd
+      ->add_option("--initial-state", run_args.initial_state,
+                   "start from a snapshot (--save-state), at its time")
+      ->check(non_empty_path());
   run_cmd->add_option("--x0", run_args.x0,
                       "initial states of a block: BLOCK=VALUE or BLOCK=[V1,V2,...] (repeatable)");
 
   auto* validate_cmd = app.add_subcommand("validate", "check diagram files without running them");
   validate_cmd->add_option("files", files, "diagrams (.json)")->required();
+  OutputFolder validate_folder;
+  validate_folder.add_flags(validate_cmd);
 
   std::string type;
   bool markdown = false, schema = false, simulation = false;
@@ -253,13 +307,19 @@ int main(int argc, char** argv) {
           load.plugins = PluginPolicy::Never;  // validating never runs plugin code
           const DiagramFile df = load_diagram_file(f, load);
           for (const auto& n : df.notes) std::printf("  note: %s\n", n.c_str());
-          if (df.unchecked.empty()) {
+          std::vector<std::string> unloaded;
+          for (const auto& p : df.plugins)
+            if (!plugin_loaded(p)) unloaded.push_back(p);
+          if (df.unchecked.empty() && unloaded.empty()) {
             std::printf("%s: ok\n", f.c_str());
           } else {
             std::printf("%s: ok as far as checked; %zu blocks not checked:\n", f.c_str(),
                         df.unchecked.size());
             for (const auto& u : df.unchecked) std::printf("  %s\n", u.c_str());
+            for (const auto& p : unloaded)
+              std::printf("  plugin %s: not loaded (validate runs no plugin code)\n", p.c_str());
           }
+          if (df.model && !list_files(*df.model, validate_folder)) status = kInvalidInput;
         } catch (const Error& e) {
           std::fprintf(stderr, "%s\n", e.what());
           status = kInvalidInput;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 
 namespace blocksim {
 namespace {
@@ -41,6 +42,21 @@ std::unique_ptr<Work> Block::make_work() const { return nullptr; }
 bool Work::save(std::vector<double>&) const { return false; }
 bool Work::restore(const double*, std::size_t) { return false; }
 void Block::calc_partials(const Context&, double*) const {}
+
+void Block::declare_file_read(std::string path, std::string param) {
+  if (path.empty()) throw ParamError(param, "must not be empty");
+  if (path.find('\0') != std::string::npos) throw ParamError(param, "contains a NUL byte");
+  files_.push_back({std::move(path), std::move(param), false});
+}
+
+void Block::declare_file_written(std::string name, std::string param) {
+  const std::string why = relative_name_problem(name);
+  if (!why.empty())
+    throw ParamError(param, "\"" + excerpt(name, 200) + "\" " + why,
+                     "files a diagram writes are named relative to the output folder the user "
+                     "chooses (--out-dir, out_dir=), without \"..\"");
+  files_.push_back({std::move(name), std::move(param), true});
+}
 
 std::vector<Partial> Block::jacobian_pattern() const {
   if (declares_pattern_) return partials_;

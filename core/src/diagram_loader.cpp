@@ -6,12 +6,12 @@
 #include <set>
 
 #include "blocksim/diagram_file.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/plugin.hpp"
 #include "blocksim/subsystem.hpp"
 #include "expressions.hpp"
 #include "json_reader.hpp"
-#include "read_file.hpp"
 #include "suggest.hpp"
 
 namespace blocksim {
@@ -394,7 +394,14 @@ class Loader {
       ++use->second.second;
     }
     bool ok = true;
-    const Json evaluated = evaluate_params(given, registry_.get(type), params, ptr + "/params", ok);
+    Json evaluated = evaluate_params(given, registry_.get(type), params, ptr + "/params", ok);
+    // Files the block reads are found beside the diagram, as subsystem files are.
+    for (auto it = evaluated.begin(); it != evaluated.end(); ++it) {
+      const ParamSpec* spec = registry_.get(type).find(it.key());
+      if (spec && spec->check.input_file && it->is_string() && !it->get<std::string>().empty() &&
+          it->get<std::string>().find('\0') == std::string::npos)
+        *it = join_path(base_dir, it->get<std::string>());
+    }
     if (!ok) {
       failed.insert(name);
       return;
@@ -435,6 +442,13 @@ class Loader {
   void use_plugin(const std::string& lib, const std::string& ptr) {
     if (lib.find('\0') != std::string::npos) {
       problem(ptr, "the path contains a NUL byte", "");
+      return;
+    }
+    // Looked at, never opened, before any policy: a listed library that is not one is an error
+    // also where it is not loaded (validate).
+    if (const std::string why = regular_file_problem(lib); !why.empty()) {
+      problem(ptr, "plugin " + quoted(lib) + ": " + why,
+              "check the path (relative paths start at the diagram's folder)");
       return;
     }
     switch (session_.options.plugins) {

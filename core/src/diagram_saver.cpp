@@ -1,7 +1,7 @@
-#include <fstream>
 #include <sstream>
 
 #include "blocksim/diagram_file.hpp"
+#include "blocksim/files.hpp"
 
 namespace blocksim {
 
@@ -36,11 +36,7 @@ Json diagram_to_json(const Diagram& d, const SimOptions* options, const std::str
 
 void save_diagram_file(const std::string& path, const Diagram& diagram, const SimOptions* options,
                        const std::string& description) {
-  const std::string text = diagram_to_json(diagram, options, description).dump(2) + "\n";
-  std::ofstream f(path);
-  if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");
-  f << text;
-  if (!f) throw Error(path + ": write failed");
+  write_text_file(path, diagram_to_json(diagram, options, description).dump(2) + "\n");
 }
 
 namespace {

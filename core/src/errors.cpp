@@ -1,6 +1,7 @@
 #include "blocksim/errors.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace blocksim {
@@ -74,6 +75,7 @@ std::string describe_block(const std::string& name, const std::string& type) {
 }
 
 std::string format_number(double x, int precision) {
+  if (std::isnan(x)) return "nan";  // never "-nan" (the sign of a NaN means nothing)
   std::ostringstream os;
   os.precision(precision);
   os << x;

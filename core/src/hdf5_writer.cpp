@@ -6,9 +6,11 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <atomic>
 #include <string>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/result.hpp"
 
 #ifndef BLOCKSIM_VERSION
@@ -82,15 +84,15 @@ class Id {
   herr_t (*close_)(hid_t);
 };
 
+// An HDF5 file built in memory (the core driver, no backing store), then written whole
+// through an OutputFile: HDF5 itself never touches the disk, so a full disk or a file size
+// limit is a failed write of ours (nothing left behind), not a failure inside HDF5's cached
+// state that its shutdown at exit would trip over.
 class Hdf5File {
  public:
-  explicit Hdf5File(const std::string& path)
-      : path_(path),
-        file_(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose) {
-    if (!file_.ok())
-      fail("cannot create the file",
-           "check that the folder exists and that the file is not "
-           "open in another program");
+  Hdf5File(const std::string& path, std::size_t expected_bytes)
+      : path_(path), file_(create(expected_bytes), H5Fclose) {
+    if (!file_.ok()) fail("cannot create the file in memory", "");
   }
 
   // A float64 dataset of shape (rows,) or (rows, width) from row-major `data`; a name with '/'
@@ -118,8 +120,8 @@ class Hdf5File {
     check(set.ok(), "cannot create dataset \"" + name + "\"");
     if (rows > 0)
       check(H5Dwrite(set.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0,
-            "cannot write dataset \"" + name + "\"", "is the disk full?");
-    check(set.close(), "cannot write dataset \"" + name + "\"", "is the disk full?");
+            "cannot write dataset \"" + name + "\"", "out of memory?");
+    check(set.close(), "cannot write dataset \"" + name + "\"", "");
   }
 
   // A UTF-8 string attribute of the root group.
@@ -135,7 +137,19 @@ class Hdf5File {
     write_attribute(name, H5T_STD_I32LE, H5T_NATIVE_INT, &value);
   }
 
-  void close() { check(file_.close(), "cannot finish the file", "is the disk full?"); }
+  // Writes the file's image to path() and closes it in HDF5.
+  void close() {
+    check(H5Fflush(file_.get(), H5F_SCOPE_LOCAL) >= 0, "cannot finish the file");
+    const ssize_t size = H5Fget_file_image(file_.get(), nullptr, 0);
+    check(size > 0, "cannot finish the file");
+    std::string image(static_cast<std::size_t>(size), '\0');
+    check(H5Fget_file_image(file_.get(), image.data(), image.size()) == size,
+          "cannot finish the file");
+    check(file_.close(), "cannot finish the file");
+    OutputFile out(path_);
+    out.write(image);
+    out.commit();
+  }
 
  private:
   void write_attribute(const std::string& name, hid_t file_type, hid_t memory_type,
@@ -148,6 +162,17 @@ class Hdf5File {
   }
   void check(bool ok, const std::string& what, const std::string& hint = "") const {
     if (!ok) fail(what, hint);
+  }
+  static hid_t create(std::size_t expected_bytes) {
+    Id access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+    // The image grows in steps of `increment`: about the expected size, within [64 KiB, 64 MiB].
+    const std::size_t increment =
+        std::clamp<std::size_t>(expected_bytes + (64u << 10), 64u << 10, 64u << 20);
+    if (!access.ok() || H5Pset_fapl_core(access.get(), increment, 0) < 0) return -1;
+    // Names only tell HDF5's open files apart: no file of that name is made.
+    static std::atomic<unsigned long> counter{0};
+    const std::string name = "blocksim-memory-" + std::to_string(counter++) + ".h5";
+    return H5Fcreate(name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
   }
   [[noreturn]] void fail(const std::string& what, const std::string& hint) const {
     const std::string reason = innermost_reason();
@@ -167,7 +192,10 @@ void Result::write_hdf5(const std::string& path, int gzip_level) const {
   if (gzip_level < 0 || gzip_level > 9)
     throw ParamError("gzip_level",
                      "must be 0 (no compression) to 9, got " + std::to_string(gzip_level));
-  Hdf5File f(path);
+  check_output_path(path);  // before the work
+  std::size_t values = t.size();
+  for (const Series& s : series) values += s.data.size();
+  Hdf5File f(path, 8 * values);
   f.attribute("created_by", std::string("blocksim ") + BLOCKSIM_VERSION);
   f.attribute("ok", ok ? 1 : 0);
   if (!ok) f.attribute("error", error);

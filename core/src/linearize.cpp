@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "discretize.hpp"
 #include "linearize_sampled.hpp"
 #include "run.hpp"
@@ -23,6 +25,7 @@ using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowM
 std::vector<AnalysisPoint> analysis_points(const Model& m, const std::vector<std::string>& names,
                                            const std::string& what) {
   std::vector<AnalysisPoint> out;
+  std::unordered_map<int, std::size_t> seen;  // element offset -> its entry in out
   for (const auto& n : names) {
     const SignalInfo* s = m.find_signal(n);
     if (!s) {
@@ -32,8 +35,18 @@ std::vector<AnalysisPoint> analysis_points(const Model& m, const std::vector<std
       const std::string shown = n.size() <= 200 ? n : n.substr(0, 197) + "...";
       throw DiagramError(what + " \"" + shown + "\" is no signal", suggestion_hint(n, known));
     }
-    for (int k = 0; k < s->width; ++k)
-      out.push_back({s->offset + k, s->width == 1 ? n : n + "[" + std::to_string(k) + "]"});
+    for (int k = 0; k < s->width; ++k) {
+      const std::string name = s->width == 1 ? n : n + "[" + std::to_string(k) + "]";
+      // Twice the same unknown or equation would make the problem singular, not larger.
+      const auto [it, first] = seen.emplace(s->offset + k, out.size());
+      if (!first) {
+        const std::string& before = out[it->second].name;
+        throw DiagramError(what + " \"" + excerpt(name, 200) + "\" is given twice" +
+                               (before == name ? "" : " (as \"" + excerpt(before, 200) + "\")"),
+                           "list each signal once");
+      }
+      out.push_back({s->offset + k, name});
+    }
   }
   return out;
 }

@@ -7,6 +7,7 @@
 
 #include "blocksim/diagram.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/limits.hpp"
 #include "blocksim/subsystem.hpp"
 #include "run_cache.hpp"
@@ -378,6 +379,33 @@ void check_model_size(const std::vector<FlatBlock>& blocks) {
                        "reduce the widths or the number of blocks");
 }
 
+// Two blocks writing one file would interleave or replace each other's rows: refused here, where
+// a subsystem used twice shows as its two instances. Names are compared as written, with "./"
+// and doubled slashes dropped ("{run}" makes the runs' files differ, not the blocks').
+void check_written_files(const std::vector<FlatBlock>& blocks) {
+  std::map<std::string, std::size_t> writer;
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    for (const Block::FileUse& f : blocks[b].block->files()) {
+      if (!f.write) continue;
+      std::string key;
+      std::size_t start = 0;
+      for (;;) {
+        const auto slash = f.path.find('/', start);
+        const std::string part =
+            f.path.substr(start, slash == std::string::npos ? slash : slash - start);
+        if (!part.empty() && part != ".") key += (key.empty() ? "" : "/") + part;
+        if (slash == std::string::npos) break;
+        start = slash + 1;
+      }
+      const auto [it, first] = writer.emplace(key, b);
+      if (!first)
+        throw DiagramError(describe_block(blocks[b].path, blocks[b].type) + " and " +
+                               describe_block(blocks[it->second].path, blocks[it->second].type) +
+                               " both write \"" + excerpt(f.path, 200) + "\"",
+                           "give each its own file name");
+    }
+}
+
 // The Jacobian patterns of all blocks together at most kMaxModelElements entries, counted
 // before any is built (each block's own limit is pattern_of's).
 void check_pattern_sizes(const std::vector<FlatBlock>& blocks) {
@@ -479,6 +507,7 @@ Model::Model(const Diagram& diagram, const ModelOptions& options)
   blocks_ = std::move(f.blocks);
   check_model_size(blocks_);
   check_pattern_sizes(blocks_);
+  check_written_files(blocks_);
   for (FlatBlock& fb : blocks_) fb.pattern = pattern_of(fb);
   fingerprint_ = fingerprint_of(blocks_);
   const int nb = static_cast<int>(blocks_.size());

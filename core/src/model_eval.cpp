@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <new>
 
@@ -224,6 +225,19 @@ void ModelEval::eval_zero_crossings(double* g) {
   } catch (...) {
     rethrow_naming(current);
   }
+}
+
+void ModelEval::finish_works() {
+  std::exception_ptr first;
+  for (std::size_t b = 0; b < work_.size(); ++b) {
+    if (!work_[b]) continue;
+    try {
+      guarded(static_cast<int>(b), [&] { work_[b]->finish(); });
+    } catch (...) {
+      if (!first) first = std::current_exception();
+    }
+  }
+  if (first) std::rethrow_exception(first);
 }
 
 void ModelEval::rethrow_naming(int b) const {

@@ -113,6 +113,9 @@ class ModelEval {
   const Context& context(int b) const { return contexts_[b]; }
   Work& work(int b) const { return *work_[b]; }
   Work* work_or_null(int b) const { return work_[b]; }
+  // Work::finish() of every block, in the model's order; the first error names its block (the
+  // others still finish).
+  void finish_works();
 
   // Runs f (an event handler of block b), naming the block in any error it throws.
   template <class F>

@@ -107,6 +107,11 @@ ParamCheck automatic(ParamCheck c) {
   c.automatic = true;
   return c;
 }
+ParamCheck input_file() {
+  ParamCheck c;
+  c.input_file = true;
+  return c;
+}
 ParamCheck one_of(std::vector<std::string> choices) {
   ParamCheck c;
   c.choices = std::move(choices);
@@ -166,6 +171,11 @@ bool to_boolean(const std::string& name, const Json& v) {
 std::string to_string(const std::string& name, const Json& v, const ParamCheck& c) {
   if (!v.is_string()) throw ParamError(name, "expected a string, got " + json_kind(v));
   std::string s = v.get<std::string>();
+  // C and the system read text up to a NUL: "u\u0000+1" would compute u, a path would name
+  // another file.
+  if (const auto nul = s.find('\0'); nul != std::string::npos)
+    throw ParamError(name, "contains a NUL byte (at character " + std::to_string(nul) + ")",
+                     "remove it: no parameter text may contain one");
   if (!c.choices.empty()) {
     bool ok = false;
     for (const auto& ch : c.choices) ok = ok || ch == s;

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/table.hpp"
 
 namespace blocksim {
@@ -297,18 +298,10 @@ struct FileCloser {
 void write_parquet(const std::string& path, const std::vector<TableColumn>& columns) {
   check(path, columns);
   const std::size_t rows = columns[0].size();
-  // A failed write may leave a truncated file: it is not removed, as the path need not be a
-  // regular file the writer created.
-  auto fail = [&](const char* doing) {
-    const int err = errno;
-    return Error("cannot write Parquet file \"" + path + "\": " + doing + ": " +
-                 std::strerror(err));
-  };
-  std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "wb"));
-  if (!file) throw fail("open");
+  OutputFile file(path);  // whole or not at all
   std::int64_t offset = 0;
   auto write = [&](const std::string& bytes) {
-    if (std::fwrite(bytes.data(), 1, bytes.size(), file.get()) != bytes.size()) throw fail("write");
+    file.write(bytes);
     offset += static_cast<std::int64_t>(bytes.size());
   };
 
@@ -327,8 +320,7 @@ void write_parquet(const std::string& path, const std::vector<TableColumn>& colu
   tail += "PAR1";
   write(meta);
   write(tail);
-  // fclose flushes: its failure (a full disk) is a failed write too.
-  if (std::fclose(file.release()) != 0) throw fail("close");
+  file.commit();
 }
 
 }  // namespace blocksim

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 
 namespace blocksim {
 namespace {
@@ -34,6 +35,8 @@ void load_plugin(const std::string& path) {
                 "check the path (in a diagram it is relative to the diagram file)");
   const std::string key = resolved;
   if (loaded.count(key)) return;
+  if (const std::string why = regular_file_problem(key); !why.empty())
+    throw Error("plugin \"" + excerpt(path, 200) + "\": " + why, "a plugin is a shared library");
   // RTLD_GLOBAL is not needed: the plugin links against libblocksim, which is already loaded.
   void* handle = dlopen(key.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {

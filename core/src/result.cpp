@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
-#include <fstream>
 #include <ostream>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/params.hpp"
 #include "suggest.hpp"
 
@@ -112,10 +112,9 @@ void Result::write_json(std::ostream& os) const {
 }
 
 void Result::write_csv(const std::string& path) const {
-  std::ofstream f(path);
-  if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");
-  write_csv(f);
-  if (!f) throw Error(path + ": write failed");
+  OutputFile f(path);  // whole or not at all
+  write_csv(f.stream());
+  f.commit();
 }
 
 }  // namespace blocksim

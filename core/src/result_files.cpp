@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/result.hpp"
 #include "blocksim/table.hpp"
 
@@ -120,9 +121,7 @@ void for_each_le_chunk(const double* data, std::size_t n, F&& f) {
 
 class ZipWriter {
  public:
-  explicit ZipWriter(const std::string& path) : path_(path), f_(path, std::ios::binary) {
-    if (!f_) throw Error(path + ": cannot open for writing", "check that the folder exists");
-  }
+  explicit ZipWriter(const std::string& path) : path_(path), file_(path), f_(file_.stream()) {}
   // One stored entry `name`: the .npy header, then `n` doubles.
   void add_npy(const std::string& name, std::size_t rows, int width, const double* data) {
     const std::string header = npy_header(rows, width);
@@ -177,13 +176,13 @@ class ZipWriter {
     put32(end, static_cast<std::uint32_t>(offset_));
     put16(end, 0);
     f_ << central_ << end;
-    f_.flush();
-    if (!f_) throw Error(path_ + ": write failed", "is the disk full?");
+    file_.commit();  // whole or not at all
   }
 
  private:
   std::string path_;
-  std::ofstream f_;
+  OutputFile file_;
+  std::ostream& f_;
   std::string central_;
   std::uint64_t offset_ = 0;
   std::uint32_t entries_ = 0;
@@ -198,15 +197,12 @@ bool is_hdf5_path(const std::string& path) {
 
 void check_result_path(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(path + ": is a folder, not a file",
-                "give a file name in it, e.g. " +
-                    (path.empty() || path.back() == '/' ? path : path + "/") + "results.csv");
-  // A FIFO would block the write until someone reads it, a device would take the bytes.
-  const auto status = std::filesystem::status(path, ec);
-  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-    throw Error(path + ": is not a regular file (a FIFO, device or socket)",
-                "write results to a regular file");
+  if (!path.empty() && path.find('\0') == std::string::npos &&
+      std::filesystem::is_directory(path, ec))
+    throw Error(
+        path + ": is a folder, not a file",
+        "give a file name in it, e.g. " + (path.back() == '/' ? path : path + "/") + "results.csv");
+  check_output_path(path);  // empty, NUL, FIFO, device, missing or unwritable folder
   const std::string ext = extension(path);
   if (ext != ".csv" && ext != ".json" && ext != ".parquet" && ext != ".npz" && ext != ".h5" &&
       ext != ".hdf5")
@@ -227,10 +223,9 @@ void Result::write(const std::string& path) const {
   if (ext == ".npz") return write_npz(path);
   if (is_hdf5_path(path)) return write_hdf5(path);
   if (ext == ".csv") return write_csv(path);
-  std::ofstream f(path);
-  if (!f) throw Error(path + ": cannot open for writing", "check that the folder exists");
-  write_json(f);
-  if (!f) throw Error(path + ": write failed");
+  OutputFile f(path);  // whole or not at all
+  write_json(f.stream());
+  f.commit();
 }
 
 void Result::write_npz(const std::string& path) const {

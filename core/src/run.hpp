@@ -50,7 +50,9 @@ class Run final : public OdeSystem {
         guards_(opt_),
         zeno_(m, opt_),
         log_(ev_, opt_, result_),
-        instant_(ev_, opt_, result_) {}
+        instant_(ev_, opt_, result_) {
+    ev_.frame.options = &opt_;
+  }
 
   Result run();
   // After run(): df/dx where the run ended, assembled and by central differences

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "run.hpp"
 #include "suggest.hpp"
 
@@ -14,6 +15,18 @@ void check_request(const Model& m, const SimOptions& options) {
   // A model compiled to solve algebraic loops is not run with algebraic_loops = "error"
   // (which then behaves as if it had been compiled so).
   m.check_loops_allowed(options.algebraic_loops);
+  // Files the blocks write, resolved for this run, before anything runs.
+  for (const FlatBlock& fb : m.blocks())
+    for (const Block::FileUse& f : fb.block->files()) {
+      if (!f.write) continue;
+      try {
+        resolve_output_name(options.out_dir, f.path, options.run_index, options.overwrite);
+      } catch (const Error& e) {
+        ParamError named(f.param, e.detail(), e.hint());
+        named.add_context(describe_block(fb.path, fb.type));
+        throw named;
+      }
+    }
 }
 
 // The states, discrete states and works the run starts from: a snapshot's, then the x0

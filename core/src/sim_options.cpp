@@ -2,7 +2,9 @@
 // (the loader, the saver, describe and the Python module use these, never a list of their own).
 #include "blocksim/sim_options.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace blocksim {
 
@@ -126,6 +128,15 @@ void check_sim_options(const SimOptions& o) {
   if (!(o.t_end > o.t_start))
     fail("t_end",
          "must be > t_start = " + format_number(o.t_start) + ", got " + format_number(o.t_end), "");
+  // Below these the solver's own arithmetic fails (its step sizes squared underflow; t_end
+  // within rounding of t_start): a located error instead of CVODE's "tstop is behind t".
+  const double span = o.t_end - o.t_start,
+               scale = std::max(std::fabs(o.t_start), std::fabs(o.t_end));
+  if (span < 1e-150 || span < 1e3 * std::numeric_limits<double>::epsilon() * scale)
+    fail("t_end",
+         "the run [" + format_number(o.t_start) + ", " + format_number(o.t_end) +
+             "] is too short for the solver (at least 1e-150 s and 2.2e-13 of |t|)",
+         "give a longer interval, or rescale time");
   if (o.zeno_events > 0 && o.zeno_events < 4)
     fail("zeno_events",
          "must be 0 (off) or at least 4 (two ratios of gaps), got " + std::to_string(o.zeno_events),

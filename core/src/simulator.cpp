@@ -47,15 +47,15 @@ void Run::choose_linear_solver(const Model& m, IntegratorSettings& is) {
                       : kind == LinearSolver::Band ? band_storage
                                                    : 0.0;
   if (size > max_entries)
-    throw SolverError(std::string("the ") + (kind == LinearSolver::Dense ? "dense" : "band") +
-                          " Newton matrix of " + std::to_string(n) + " states would hold " +
-                          fmt_count(size) + " entries, more than " + fmt_count(max_entries),
-                      assembled
-                          ? "set linear_solver to \"sparse\" or \"auto\" (KLU keeps the structural "
-                            "entries only)"
-                          : "set jacobian to \"assembled\" and linear_solver to \"auto\" or "
-                            "\"sparse\"",
-                      opt_.t_start);
+    throw ParamError("linear_solver",
+                     std::string("the ") + (kind == LinearSolver::Dense ? "dense" : "band") +
+                         " Newton matrix of " + std::to_string(n) + " states would hold " +
+                         fmt_count(size) + " entries, more than " + fmt_count(max_entries),
+                     assembled
+                         ? "set linear_solver to \"sparse\" or \"auto\" (KLU keeps the structural "
+                           "entries only)"
+                         : "set jacobian to \"assembled\" and linear_solver to \"auto\" or "
+                           "\"sparse\"");
   if (kind == LinearSolver::Band) {
     is.matrix = MatrixKind::Band;
     is.band_upper = std::min(band.upper, n - 1);
@@ -196,6 +196,10 @@ void Run::loop() {
 
 Result Run::run() {
   auto fail = [this](SolverError& e) {
+    try {
+      ev_.finish_works();              // what the blocks wrote up to the failure (a ToFile's rows)
+    } catch (const std::exception&) {  // the run's own error comes first
+    }
     result_.ok = false;
     result_.error = e.what();
     if (integ_) result_.stats += integ_->stats();
@@ -204,6 +208,7 @@ Result Run::run() {
   load_initial_state();  // bad snapshots and x0 are input errors, not failed runs
   try {
     loop();
+    ev_.finish_works();
   } catch (Interrupted& e) {  // stopped between steps: a consistent state to continue from
     result_.final_state = std::make_shared<Snapshot>(capture());
     fail(e);
@@ -212,6 +217,9 @@ Result Run::run() {
     fail(e);
     throw;
   } catch (Error& e) {
+    // A setting found unusable as the run starts (the Newton matrix's size), with at most the
+    // initial row logged: bad input (exit 2), not a failed run.
+    if (dynamic_cast<ParamError*>(&e) && result_.t.size() <= 1) throw;
     SolverError wrapped(e.what(), "", ev_.frame.t);
     fail(wrapped);
     throw wrapped;

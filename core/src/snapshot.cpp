@@ -2,12 +2,11 @@
 
 #include <cmath>
 #include <cstdint>
-#include <fstream>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/model.hpp"
 #include "json_reader.hpp"
-#include "read_file.hpp"
 
 namespace blocksim {
 namespace {
@@ -186,12 +185,12 @@ Snapshot snapshot_from_json(const Json& doc, const std::string& origin) {
 }
 
 void save_snapshot(const Snapshot& snap, const std::string& path) {
-  const std::string text = snapshot_to_json(snap).dump() + "\n";
-  std::ofstream f(path, std::ios::binary);
-  if (f) f << text;
-  if (!f)
-    throw Error("cannot write the snapshot \"" + path + "\"",
-                "check that the folder exists and is writable");
+  try {
+    write_text_file(path, snapshot_to_json(snap).dump() + "\n");
+  } catch (Error& e) {
+    e.add_context("cannot save the snapshot");
+    throw;
+  }
 }
 
 Snapshot load_snapshot(const std::string& path, std::size_t max_bytes) {

@@ -6,8 +6,8 @@
 // DeovershootOptions), as do the Python keyword arguments and the lists in docs/design-tools.md.
 #include "design_commands.hpp"
 
+#include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -17,6 +17,7 @@
 #include "blocksim/design/step_metrics.hpp"
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "table_flags.hpp"
 
 namespace blocksim {
@@ -72,6 +73,7 @@ StepSpec step_spec(const StepArgs& a, const DiagramFile& f) {
 }
 
 std::string fmt(double x) {
+  if (std::isnan(x)) return "nan";  // printf would say "-nan" for some
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", x);
   return buf;
@@ -156,9 +158,7 @@ int deovershoot_cmd(const DeovershootArgs& a) {
   return simulating([&] {
     DeovershootReport rep;
     const Json doc = diagram_file_to_json(deovershoot(f, a.reference, a.output, o, &rep));
-    std::ofstream os(a.out);
-    if (!os || !(os << doc.dump(2) << "\n"))
-      throw Error(a.out + ": cannot write", "check that the folder exists");
+    write_text_file(a.out, doc.dump(2) + "\n");
     if (a.common.json) {
       std::cout << to_json(rep).dump(2) << "\n";
       return kOk;

@@ -31,8 +31,10 @@ struct SweepArgs {
   long n = 0;
   std::uint64_t seed = 0;
   double t_end = 0;
+  double max_memory = 0;  // GB; 0: the default budget
   int jobs = 0;
   std::unique_ptr<TableFlags> step;
+  cli::OutputFolder folder;
 };
 
 // "NAME=TEXT" -> (NAME, TEXT), split at the first '='.
@@ -96,6 +98,7 @@ DiagramFile load(const SweepArgs& a) {
   DiagramFile df = load_diagram_file(a.file, load);
   if (a.cmd->count("--t-end")) settings["t_end"] = a.t_end;
   df.options = sim_options_from_json(settings, df.options);
+  a.folder.apply(df.options);
   check_sim_options(df.options);
   return df;
 }
@@ -163,6 +166,7 @@ std::string summary(const EnsembleResult& r) {
 }
 
 int sweep(const SweepArgs& a) {
+  if (a.max_memory > 0) set_ensemble_memory_budget(static_cast<std::size_t>(a.max_memory * 1e9));
   const CaseTable cases = build_cases(a);
   if (!a.out.empty()) check_table_path(a.out);  // before the work, not after it
   const DiagramFile df = load(a);
@@ -206,7 +210,8 @@ std::function<int()> add_sweep_command(CLI::App& app) {
   cmd->add_option("--n", a->n, "number of sampled cases (with --sample)");
   cmd->add_option("--seed", a->seed, "random seed of --sample (default 0)");
   cmd->add_flag("--lhs", a->lhs, "Latin hypercube sampling instead of independent draws");
-  cmd->add_option("--cases", a->cases, "a CSV table of cases: a header of names, a row per case");
+  cmd->add_option("--cases", a->cases, "a CSV table of cases: a header of names, a row per case")
+      ->check(cli::non_empty_path());
   cmd->add_option("--metrics", a->metrics, "signal whose step metrics each case reports");
   a->step = std::make_unique<TableFlags>(cmd, StepSpec::table());
   cmd->get_option("--final")->required(false)->description(
@@ -218,11 +223,18 @@ std::function<int()> add_sweep_command(CLI::App& app) {
   cmd->add_option("--sim", a->sims,
                   "simulation setting: SETTING=VALUE (blocksim describe --simulation)");
   cmd->add_option("--t-end", a->t_end, "final time (overrides the diagram's)");
-  cmd->add_option("--jobs", a->jobs, "worker threads (default 0: every core)")
-      ->check(CLI::Range(0, 1 << 16));
+  cmd->add_option(
+         "--jobs", a->jobs,
+         "worker threads (default 0: every core; at most " + std::to_string(kMaxJobs) + ")")
+      ->check(CLI::Range(0, kMaxJobs));
   cmd->add_option("--out", a->out,
                   "write the results table: .csv, .json or .parquet "
-                  "(default: CSV on stdout)");
+                  "(default: CSV on stdout)")
+      ->check(cli::non_empty_path());
+  a->folder.add_flags(cmd);
+  cmd->add_option("--max-memory", a->max_memory,
+                  "memory the case table and results may take, in GB (default 2.1)")
+      ->check(CLI::Range(0.001, 1e6));
   cmd->add_flag("--allow-plugins", a->allow_plugins,
                 "load the plugin libraries the diagram lists (they run code: trust them)");
   cmd->add_option("--plugin", a->plugins, "load block types from a plugin library (repeatable)");

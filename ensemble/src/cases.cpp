@@ -1,15 +1,15 @@
 #include "blocksim/ensemble/cases.hpp"
 
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <set>
 #include <string_view>
 
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/ensemble/random.hpp"
+#include "blocksim/files.hpp"
 
 namespace blocksim {
 
@@ -32,10 +32,9 @@ bool to_double(std::string_view s, double& x) {
   return ec == std::errc() && end == s.data() + s.size() && std::isfinite(x);
 }
 
-// User text quoted in a message, cut so a huge input cannot make a huge message.
-std::string in_quotes(std::string_view s) {
-  return "\"" + (s.size() <= 200 ? std::string(s) : std::string(s.substr(0, 197)) + "...") + "\"";
-}
+// User text or a file's field quoted in a message: a short, printable excerpt (the file may be
+// anything, and a huge input must not make a huge message).
+std::string in_quotes(std::string_view s) { return "\"" + excerpt(s, 40) + "\""; }
 
 // A ParamError naming `param`, placed in `where` ("grid", "cases.csv:4") the way errors.hpp
 // composes locations: "where: parameter "x": what".
@@ -59,6 +58,8 @@ void check_names(const std::vector<std::string>& names, const char* what) {
            "give each parameter one axis (zip them to vary together)");
   }
 }
+
+std::atomic<std::size_t> memory_budget{std::size_t{2} << 30};
 
 // total * k, refused beyond kMaxCases; divides before multiplying so it cannot overflow.
 std::size_t times(std::size_t total, std::size_t k, const char* what) {
@@ -150,12 +151,31 @@ std::vector<Json> parse_values(const std::string& text_in) {
   return {std::move(value)};
 }
 
+std::size_t ensemble_memory_budget() { return memory_budget.load(); }
+void set_ensemble_memory_budget(std::size_t bytes) { memory_budget = bytes; }
+
+void check_case_table_memory(std::size_t rows, std::size_t columns, const char* what) {
+  // A row is a vector of JSON values: its header and one Json (16 bytes) per column.
+  const double bytes = static_cast<double>(rows) *
+                       (sizeof(std::vector<Json>) + static_cast<double>(columns) * sizeof(Json));
+  if (bytes > static_cast<double>(ensemble_memory_budget()))
+    throw ParamError("",
+                     std::string(what) + ": " + std::to_string(rows) + " cases of " +
+                         std::to_string(columns) + " values would take about " +
+                         format_number(bytes / 1e9, 3) + " GB, more than the budget of " +
+                         format_number(static_cast<double>(ensemble_memory_budget()) / 1e9, 3) +
+                         " GB",
+                     "run fewer cases (in chunks), or raise the budget (sweep --max-memory GB, "
+                     "sweep(max_memory=...))");
+}
+
 CaseTable grid(const Axes& axes) {
   CaseTable t;
   t.names = axis_names(axes, "grid");
   if (axes.empty()) return t;
   std::size_t total = 1;
   for (const auto& axis : axes) total = times(total, axis.second.size(), "grid");
+  check_case_table_memory(total, axes.size(), "grid");
   t.rows.assign(total, std::vector<Json>(axes.size()));
   // Column j repeats each value `inner` times (the product of the later axes' sizes).
   std::size_t inner = total;
@@ -183,6 +203,7 @@ CaseTable zip(const Axes& axes) {
     longest = &name;
   }
   if (axes.empty()) return t;
+  check_case_table_memory(n, axes.size(), "zip");
   t.rows.assign(n, std::vector<Json>(axes.size()));
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < axes.size(); ++j) {
@@ -199,7 +220,9 @@ CaseTable product(const CaseTable& a, const CaseTable& b) {
   t.names = a.names;
   t.names.insert(t.names.end(), b.names.begin(), b.names.end());
   check_names(t.names, "product");
-  t.rows.reserve(times(a.size(), b.size(), "product"));
+  const std::size_t rows = times(a.size(), b.size(), "product");
+  check_case_table_memory(rows, t.names.size(), "product");
+  t.rows.reserve(rows);
   for (const auto& ra : a.rows)
     for (const auto& rb : b.rows) {
       auto& row = t.rows.emplace_back(ra);
@@ -357,6 +380,7 @@ CaseTable sample(const std::vector<std::pair<std::string, Distribution>>& dims, 
   for (const auto& dim : dims) t.names.push_back(dim.first);
   check_names(t.names, "sample");
   const auto count = static_cast<std::size_t>(n);
+  check_case_table_memory(count, dims.size(), "sample");
   t.rows.assign(count, std::vector<Json>(dims.size()));
   Rng rng(seed);
   if (method == Sampling::Random) {
@@ -439,10 +463,11 @@ CaseTable parse_case_csv(const std::string& text, const std::string& origin) {
           throw ParamError(
               "", at(number) + ": column " + std::to_string(j + 1) + " has an empty name", layout);
         if (!seen.insert(name).second)
-          fail(at(number), std::string(name),
+          fail(at(number), excerpt(name, 40),
                "column " + std::to_string(j + 1) + " repeats the name", "name each parameter once");
         t.names.emplace_back(name);
       }
+      check_case_table_memory(count - 1, t.names.size(), "cases");
       t.rows.reserve(count - 1);
       return;
     }
@@ -483,23 +508,10 @@ CaseTable read_case_csv(const std::string& path) {
   if (ends_with(".parquet") || ends_with(".pq"))
     throw ParamError("", "cannot read cases from Parquet here: " + in_quotes(path),
                      "convert it to CSV, or pass it from Python: blocksim.sweep(..., cases=path)");
-  std::error_code ec;  // only regular files: a FIFO or a device would block or never end
-  if (!std::filesystem::exists(path, ec))
-    throw ParamError("", "cannot open case file " + in_quotes(path) + ": no such file",
-                     "check the path");
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw ParamError("", "case file " + in_quotes(path) + " is not a regular file",
-                     "check the path");
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw ParamError("", "cannot open case file " + in_quotes(path), "check the path");
-  const std::streamoff size = in.tellg();
-  if (size > kMaxCsvBytes)
-    throw ParamError("", path + ": " + std::to_string(size) + " bytes exceeds the limit of 256 MiB",
-                     "split the cases");
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.seekg(0);
-  in.read(text.data(), size);
-  if (!in) throw ParamError("", "cannot read case file " + in_quotes(path), "check the file");
+  std::string text;
+  const std::string why = read_regular_file(path, kMaxCsvBytes, text);
+  if (!why.empty())
+    throw ParamError("", "cannot read case file " + in_quotes(path) + ": " + why, "check the path");
   return parse_case_csv(text, path);
 }
 

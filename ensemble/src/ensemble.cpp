@@ -8,9 +8,11 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 
 namespace blocksim {
 namespace {
@@ -97,8 +99,22 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
     probe = std::make_shared<StepProbe>(check, spec.metrics, spec.step);
     extend = [&spec](Diagram& d) { StepProbe(d, spec.metrics, spec.step); };
   }
+  if (spec.jobs < 0 || spec.jobs > kMaxJobs)
+    throw ParamError("jobs", "must be 0 (every core) to " + std::to_string(kMaxJobs) +
+                                 " worker threads, got " + std::to_string(spec.jobs));
   const Rebinder binder(base, cases.names, default_registry(), extend);
   const Model& model = *binder.base().model;
+  // Several runs writing one file name would replace each other's files (and the outcome would
+  // depend on the thread count): each needs its own, numbered by the case.
+  if (n > 1)
+    for (const auto& fb : model.blocks())
+      for (const Block::FileUse& f : fb.block->files())
+        if (f.write && f.path.find("{run}") == std::string::npos)
+          throw ParamError(f.param,
+                           describe_block(fb.path, fb.type) + " writes \"" + excerpt(f.path, 200) +
+                               "\" in every one of the " + std::to_string(n) + " cases",
+                           "put {run} in the name: each case then writes its own file "
+                           "(the case's index)");
 
   EnsembleResult out;
   out.cases = cases;
@@ -142,12 +158,17 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
   // The result arrays, checked before they are allocated (overflow-safe: each factor is
   // bounded first).
   const double values = static_cast<double>(n) * static_cast<double>(nm + nf + 4 + ntimes * nt);
-  if (values > kMaxResultValues)
+  if (values > kMaxResultValues || 8 * values > static_cast<double>(ensemble_memory_budget()))
     throw ParamError("",
                      "the results would hold " + format_number(values) + " values (" +
-                         std::to_string(n) + " cases), more than " +
-                         format_number(kMaxResultValues),
-                     "trace fewer signals or times, or run the cases in chunks");
+                         std::to_string(n) + " cases: " + std::to_string(nm) + " metrics, " +
+                         std::to_string(nf) + " final values, " + std::to_string(nt) +
+                         " traces of " + std::to_string(ntimes) + " times), about " +
+                         format_number(8 * values / 1e9, 3) + " GB, more than the budget of " +
+                         format_number(static_cast<double>(ensemble_memory_budget()) / 1e9, 3) +
+                         " GB",
+                     "trace fewer signals or times, run the cases in chunks, or raise the budget "
+                     "(sweep --max-memory GB, sweep(max_memory=...))");
   out.metrics.assign(n * nm, kNaN);
   out.finals.assign(n * nf, kNaN);
   out.traces.assign(n * ntimes * nt, kNaN);
@@ -173,6 +194,7 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
       out.recompiled[i] = c.recompiled ? 1 : 0;
       SimOptions o = c.options;
       o.log = logging.log;
+      o.run_index = static_cast<long>(i);
       if (ntimes) {
         o.output_times = spec.trace_times;
         o.output_step = 0;
@@ -224,21 +246,34 @@ EnsembleResult run_ensemble(const DiagramFile& base, const CaseTable& cases,
   const std::size_t jobs =
       std::min<std::size_t>(n, spec.jobs > 0 ? static_cast<std::size_t>(spec.jobs) : cores);
   std::vector<std::thread> pool;
-  for (std::size_t w = 0; w < jobs; ++w)
-    pool.emplace_back([&] {
-      for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < n;) {
-        try {
-          run_case(i);
-        } catch (...) {  // reading the case's results failed: the row says so
-          out.status[i] = CaseStatus::Failed;
-          out.message[i] = "the case's results could not be read";
-        }
-        if (out.status[i] == CaseStatus::Failed) failed.fetch_add(1);
-        // Only the last case wakes the watcher early: waking it per case would take a core from
-        // the workers hundreds of times a second on short runs.
-        if (done.fetch_add(1) + 1 == n) wake.notify_one();
+  auto work = [&] {
+    for (std::size_t i; !stop.load() && (i = next.fetch_add(1)) < n;) {
+      try {
+        run_case(i);
+      } catch (...) {  // reading the case's results failed: the row says so
+        out.status[i] = CaseStatus::Failed;
+        out.message[i] = "the case's results could not be read";
       }
-    });
+      if (out.status[i] == CaseStatus::Failed) failed.fetch_add(1);
+      // Only the last case wakes the watcher early: waking it per case would take a core from
+      // the workers hundreds of times a second on short runs.
+      if (done.fetch_add(1) + 1 == n) wake.notify_one();
+    }
+  };
+  // A thread the system refuses (memory, a process limit) leaves the cases to those started;
+  // with none at all the sweep cannot run.
+  std::string refused;
+  for (std::size_t w = 0; w < jobs; ++w) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error& e) {
+      refused = e.what();
+      break;
+    }
+  }
+  if (pool.empty())
+    throw Error("cannot start a worker thread: " + refused,
+                "lower jobs, or raise the process's limits (threads, memory)");
   std::exception_ptr failure;  // from the callbacks: stop the workers first, then rethrow
   try {
     for (;;) {  // the calling thread watches: interrupt and progress run here

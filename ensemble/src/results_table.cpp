@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 
 namespace blocksim {
 namespace {
@@ -110,6 +111,7 @@ void check_table_path(const std::string& path) {
     throw Error(
         path + ": is a directory",
         "give a file name such as " + (std::filesystem::path(path) / "results.csv").string());
+  check_output_path(path);  // empty, NUL, FIFO, device, missing or unwritable folder
   const std::string ext = extension(path);
   if (ext != ".csv" && ext != ".json" && ext != ".parquet")
     throw ParamError(
@@ -123,9 +125,10 @@ void write_table(const std::string& path, const std::vector<TableColumn>& column
   check_lengths(columns);
   const std::string ext = extension(path);
   if (ext == ".parquet") return write_parquet(path, columns);
-  std::ofstream os(path);
-  if (os) ext == ".csv" ? write_table_csv(os, columns) : write_table_json(os, columns);
-  if (!os || !os.flush()) throw Error(path + ": cannot write", "check that the folder exists");
+  OutputFile file(path);  // whole or not at all
+  ext == ".csv" ? write_table_csv(file.stream(), columns)
+                : write_table_json(file.stream(), columns);
+  file.commit();
 }
 
 void write_table_csv(std::ostream& os, const std::vector<TableColumn>& columns) {

@@ -224,10 +224,9 @@ class Diagram:
         return self._d.to_json(self.options, self.description)
 
     def save(self, path: str | os.PathLike) -> None:
-        """Write the diagram (parameters evaluated, subsystems inline) as JSON."""
-        with open(path, "w") as f:
-            json.dump(self.to_dict(), f, indent=2)
-            f.write("\n")
+        """Write the diagram (parameters evaluated, subsystems inline) as JSON, whole or not at
+        all (a blocksim.Error names the path and the reason)."""
+        _core.write_file(os.fspath(path), (json.dumps(self.to_dict(), indent=2) + "\n").encode())
 
     def to_dot(self) -> str:
         return self._d.to_dot()

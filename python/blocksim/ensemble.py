@@ -145,7 +145,8 @@ def sweep(diagram: Diagram | Mapping | str | os.PathLike,
           traces: Sequence[str] = (), trace_times: Sequence[float] | None = None,
           workers: int | None = None, client: Any = None, chunk_size: int | None = None,
           progress: bool | Callable[[int, int], None] | None = None,
-          allow_plugins: bool = False, **options: Any) -> EnsembleResult:
+          allow_plugins: bool = False, max_memory: float | None = None,
+          **options: Any) -> EnsembleResult:
     """Run ``diagram`` for every case of a parameter sweep.
 
     ``params``: name -> values, a diagram parameter ("Kp") or a block parameter ("pid.kp").
@@ -158,12 +159,36 @@ def sweep(diagram: Diagram | Mapping | str | os.PathLike,
     ... as for ``blocksim.stepinfo``). ``final_values``: signals whose values at the end each
     case returns; ``traces``: signals returned on ``trace_times`` (default: the diagram's
     output grid). ``workers``: threads (default every core); ``client``: a Dask client to run
-    on instead. Other keywords are simulation settings (t_end, rtol, ...). A failing case is
-    reported in its row and never stops the others; Ctrl-C returns the cases done.
+    on instead (at most 1024 threads). ``max_memory``: the memory (GB) the case table and the
+    results may take, estimated before anything is allocated (default about 2.1). ``out_dir``
+    and ``overwrite`` place the files the diagram writes (case i's "{run}" is i). Other keywords
+    are simulation settings (t_end, rtol, ...). A failing case is reported in its row and never
+    stops the others; Ctrl-C returns the cases done.
     """
-    names, rows = _cases_from(params or {}, zip, cases)
-    return _run(diagram, names, rows, metrics, final_values, traces, trace_times, workers, client,
-                chunk_size, progress, allow_plugins, options)
+    with _memory_budget(max_memory):
+        names, rows = _cases_from(params or {}, zip, cases)
+        return _run(diagram, names, rows, metrics, final_values, traces, trace_times, workers,
+                    client, chunk_size, progress, allow_plugins, options)
+
+
+class _memory_budget:
+    """Sets the ensembles' memory budget (GB) for a block of code, then restores it."""
+
+    def __init__(self, gigabytes: float | None):
+        if gigabytes is not None and (isinstance(gigabytes, bool) or
+                                      not isinstance(gigabytes, (int, float)) or
+                                      not 0 < gigabytes < 1e6):
+            raise _core.ParamError(f"max_memory: expected a number of GB in (0, 1e6), got "
+                                   f"{gigabytes!r}")
+        self.bytes = None if gigabytes is None else int(gigabytes * 1e9)
+
+    def __enter__(self) -> None:
+        self.before = _core.ensemble_memory_budget()
+        if self.bytes is not None:
+            _core.set_ensemble_memory_budget(self.bytes)
+
+    def __exit__(self, *exc: Any) -> None:
+        _core.set_ensemble_memory_budget(self.before)
 
 
 def monte_carlo(diagram: Diagram | Mapping | str | os.PathLike,
@@ -199,7 +224,7 @@ def sample_cases(distributions: Mapping[str, Distribution], n: int, seed: int = 
     if method not in ("random", "lhs"):
         raise _core.ParamError(f'method: "random" or "lhs", got {method!r}')
     names, rows = _core.sample_cases([(k, _spec(v)) for k, v in distributions.items()],
-                                     int(n), int(seed), method == "lhs")
+                                     _whole("n", n), _whole("seed", seed), method == "lhs")
     return pd.DataFrame(rows, columns=names)
 
 
@@ -250,17 +275,56 @@ def _product(a: tuple, b: tuple) -> tuple[list, list]:
 def _table_cases(cases: Any) -> tuple[list, list]:
     if isinstance(cases, (str, os.PathLike)):
         path = os.fspath(cases)
+        _check_regular_file(path, "cases")  # before pandas opens it: a FIFO would block
         import pandas as pd
-        cases = pd.read_parquet(path) if path.endswith((".parquet", ".pq")) else pd.read_csv(
-            path, comment="#", skipinitialspace=True)
+        parquet = path.endswith((".parquet", ".pq"))
+        try:
+            cases = pd.read_parquet(path) if parquet else pd.read_csv(
+                path, comment="#", skipinitialspace=True)
+        except Exception as e:  # pandas' and pyarrow's own errors, not quoting the file
+            raise _core.ParamError(f"cases: cannot read {path!r} as "
+                                   f"{'Parquet' if parquet else 'CSV'} ({type(e).__name__})"
+                                   ) from None
     if isinstance(cases, Sequence) and not isinstance(cases, str):
         names = list(cases[0]) if cases else []
+        for i, c in enumerate(cases):
+            if not isinstance(c, Mapping):
+                raise _core.ParamError(f"cases[{i}]: expected a dict of parameter values, got "
+                                       f"{type(c).__name__}")
+            if set(c) != set(names):
+                raise _core.ParamError(
+                    f"cases[{i}] names {sorted(map(str, c))}, cases[0] {sorted(map(str, names))}:"
+                    f" every case gives the same parameters")
         return names, [[c[k] for k in names] for c in cases]
     if hasattr(cases, "columns"):  # a DataFrame
         names = [str(c) for c in cases.columns]
         return names, [[_plain(v) for v in row] for row in cases.itertuples(index=False)]
     raise TypeError(f"cases: a DataFrame, a list of dicts or a .csv/.parquet path, got "
                     f"{type(cases).__name__}")
+
+
+def _whole(name: str, value: Any) -> int:
+    """``value`` as an int when it is a whole number (1.5 and True are refused)."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, (float, np.floating)) and float(value).is_integer():
+            return int(value)
+        raise _core.ParamError(f"{name}: expected a whole number, got {value!r}")
+    return int(value)
+
+
+def _check_regular_file(path: str, what: str) -> None:
+    """A ParamError unless ``path`` is a regular file within the case-file size limit (looked at
+    with stat, never opened: a FIFO would block)."""
+    import stat as st
+    try:
+        info = os.stat(path)
+    except OSError as e:
+        raise _core.ParamError(f"{what}: cannot read {path!r}: {e.strerror}") from None
+    if not st.S_ISREG(info.st_mode):
+        raise _core.ParamError(f"{what}: {path!r} is not a regular file")
+    if info.st_size > 256 << 20:
+        raise _core.ParamError(f"{what}: {path!r} has {info.st_size} bytes, more than the limit "
+                               f"of 256 MiB")
 
 
 def _plain(v: Any) -> Any:
@@ -288,7 +352,7 @@ def _run(diagram, names, rows, metrics, final_values, traces, trace_times, worke
         trace_times = _output_grid(opts)
     spec = {"metrics": list(metrics), "finals": list(final_values), "traces": traces,
             "trace_times": [float(t) for t in (trace_times if traces else [])],
-            "jobs": int(workers or 0), "step": step}
+            "jobs": _whole("workers", workers or 0), "step": step}
     if metrics and "final" not in step:
         raise _core.ParamError("metrics need final= (the value the response should reach)")
     source = d._source

@@ -12,6 +12,18 @@ if TYPE_CHECKING:
     from .diagram import Diagram
 
 
+class NoPortError(_core.DiagramError, AttributeError):
+    """``pid.nope``: no such port, or the block was removed. A DiagramError that ``hasattr()``
+    and ``getattr(handle, name, default)`` treat as a missing attribute."""
+
+
+class NoPortKeyError(_core.DiagramError, KeyError):
+    """``pid["nope"]``: no such port, or the block was removed (a DiagramError and a KeyError)."""
+
+    def __str__(self) -> str:  # the message, not KeyError's repr of it
+        return str(self.args[0]) if self.args else ""
+
+
 @dataclass(frozen=True)
 class BlockPorts:
     """A block's ports with their widths, in order: ``{"r": 1, "y": 1}``."""
@@ -76,11 +88,11 @@ class BlockRef(str):
     def __getattr__(self, port: str) -> PortRef:
         if port.startswith("_"):  # private names and protocol probes (copy, numpy, IPython)
             raise AttributeError(port)
-        return self._port(port, AttributeError)
+        return self._port(port, NoPortError)
 
     def __getitem__(self, key: Any) -> Any:
         if isinstance(key, str):
-            return self._port(key, KeyError)
+            return self._port(key, NoPortKeyError)
         return str.__getitem__(self, key)  # indexing and slicing the name, as a str
 
     def __dir__(self) -> list[str]:

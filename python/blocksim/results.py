@@ -1,6 +1,7 @@
 """Conveniences on Result: plotting, pandas, notebook display."""
 from __future__ import annotations
 
+import io
 import os
 from typing import Iterable
 
@@ -80,12 +81,11 @@ def _write_hdf5(self: Result, path, gzip_level: int = 0) -> None:
         raise ImportError("this blocksim writes .h5 through h5py: pip install h5py "
                           "(or write .npz / .parquet)") from e
     compress = {"compression": "gzip", "compression_opts": gzip_level, "shuffle": True}
-    try:
-        f = h5py.File(path, "w")
-    except OSError as e:  # a folder, a missing folder, no permission: located, as the engine's
-        raise _core.Error(f"{path}: cannot create the file ({e.strerror or e}). Hint: check "
-                          "that the folder exists and is writable") from None
-    with f:
+    _core.check_output_path(path)  # before the work
+    # Built in memory and written whole by the engine (as its own HDF5 writer does): HDF5 never
+    # sees a failing disk, and a failed write leaves no half file.
+    image = io.BytesIO()
+    with h5py.File(image, "w") as f:
         for name in ["t", *self.keys()]:
             data = self.t if name == "t" else self[name]
             f.create_dataset(name, data=data, chunks=True if len(data) else None,
@@ -94,6 +94,7 @@ def _write_hdf5(self: Result, path, gzip_level: int = 0) -> None:
         f.attrs["ok"] = np.int32(1 if self.ok else 0)
         if not self.ok:
             f.attrs["error"] = self.error
+    _core.write_file(path, image.getvalue())
 
 
 def _write(self: Result, path) -> None:

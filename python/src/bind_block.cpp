@@ -15,6 +15,7 @@
 #include "bindings.hpp"
 #include "blocksim/block.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 
 namespace blocksim::python {
 namespace {
@@ -33,10 +34,14 @@ class Scratch {
  public:
   Scratch(double* p, int n) : p_(p), n_(n), a_(copy_of(p, n, true)) {}
   py::handle array() const { return a_; }
-  void copy_back() const {
-    // The callback may have reshaped it (same size) but cannot have reallocated it.
+  // Copies what the callback wrote; `name` is the argument's name in messages. It may have
+  // reshaped the array (same size); resizing it in place would lose the values: an Error.
+  void copy_back(const char* name) const {
     const auto* raw = py::detail::array_proxy(a_.ptr());
-    if (a_.size() != n_ || !(raw->flags & py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_)) return;
+    if (a_.size() != n_ || !(raw->flags & py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_))
+      throw Error(std::string(name) + " was resized to " + std::to_string(a_.size()) +
+                      " values; it must keep its " + std::to_string(n_),
+                  std::string("write into it (") + name + "[:] = ...), do not resize it");
     if (n_ > 0) std::memcpy(p_, a_.data(), sizeof(double) * static_cast<std::size_t>(n_));
   }
 
@@ -45,6 +50,18 @@ class Scratch {
   int n_;
   py::array_t<double> a_;
 };
+
+// A method that fills an array returns None; a value returned instead would be lost.
+void returns_nothing(const char* method, const py::object& returned, const char* array) {
+  if (returned.is_none()) return;
+  throw Error(
+      std::string(method) + "() returned a value (" +
+          excerpt(py::str(py::type::of(returned).attr("__name__")).cast<std::string>(), 40) +
+          "), which the engine does not read",
+      std::string("write the values into ") + array + " (" + array +
+          "[0] = ...) and "
+          "return nothing");
+}
 
 // The block's view of its context, as handed to Python methods. `ctx` is cleared when the call
 // returns, so a Context kept by Python raises instead of reading a finished run's memory.
@@ -105,8 +122,8 @@ class PyBlock : public Block, public py::trampoline_self_life_support {
       if (!f) throw Error("Python block: output(ctx, port, y) is not defined");
       ScopedContext pc(ctx, this);
       Scratch out(y, outputs()[port].width);
-      f(pc.get(), port, out.array());
-      out.copy_back();
+      returns_nothing("output", f(pc.get(), port, out.array()), "y");
+      out.copy_back("y");
     });
   }
   void calc_derivatives(const Context& ctx, double* dx) const override {
@@ -116,8 +133,8 @@ class PyBlock : public Block, public py::trampoline_self_life_support {
       if (!f) throw Error("Python block with states: derivatives(ctx, dx) is not defined");
       ScopedContext pc(ctx, this);
       Scratch d(dx, num_states());
-      f(pc.get(), d.array());
-      d.copy_back();
+      returns_nothing("derivatives", f(pc.get(), d.array()), "dx");
+      d.copy_back("dx");
     });
   }
   void calc_zero_crossings(const Context& ctx, double* g) const override {
@@ -127,8 +144,8 @@ class PyBlock : public Block, public py::trampoline_self_life_support {
       if (!f) return;
       ScopedContext pc(ctx, this);
       Scratch gs(g, static_cast<int>(zero_crossings().size()));
-      f(pc.get(), gs.array());
-      gs.copy_back();
+      returns_nothing("zero_crossings", f(pc.get(), gs.array()), "g");
+      gs.copy_back("g");
     });
   }
   void on_zero_crossing(int index, bool rising, EventContext& ctx) const override {
@@ -139,8 +156,8 @@ class PyBlock : public Block, public py::trampoline_self_life_support {
       ScopedContext pc(ctx, this);
       Scratch x(ctx.x_mut(), num_states()), xd(ctx.xd_mut(), num_discrete_states());
       f(index, rising, pc.get(), x.array(), xd.array());
-      x.copy_back();
-      xd.copy_back();
+      x.copy_back("x");
+      xd.copy_back("xd");
     });
   }
   void on_sample_hit(int sample, EventContext& ctx) const override {
@@ -151,7 +168,7 @@ class PyBlock : public Block, public py::trampoline_self_life_support {
       ScopedContext pc(ctx, this);
       Scratch xd(ctx.xd_mut(), num_discrete_states());
       f(sample, pc.get(), xd.array());
-      xd.copy_back();
+      xd.copy_back("xd");
     });
   }
 

@@ -96,8 +96,24 @@ SimOptions unchecked_sim_options(const py::dict& options) {
   Json j = Json::object();
   std::shared_ptr<const Snapshot> initial_state;
   std::vector<std::pair<std::string, std::vector<double>>> x0;
+  std::string out_dir;
+  bool overwrite = false;
   for (auto item : options) {
     const std::string key = py::str(item.first).cast<std::string>();
+    // The user's own choices, never a diagram's: where files the diagram writes go.
+    if (key == "out_dir") {
+      if (!item.second.is_none()) {
+        out_dir = path_from(item.second, "out_dir");
+        if (out_dir.empty() || out_dir.find('\0') != std::string::npos)
+          throw ParamError(key, "must be a folder path, not empty and without NUL bytes");
+      }
+      continue;
+    }
+    if (key == "overwrite") {
+      if (!py::isinstance<py::bool_>(item.second)) throw ParamError(key, "expected True or False");
+      overwrite = item.second.cast<bool>();
+      continue;
+    }
     if (key == "initial_state") {
       if (!item.second.is_none()) {
         if (!py::isinstance<Snapshot>(item.second))
@@ -127,6 +143,8 @@ SimOptions unchecked_sim_options(const py::dict& options) {
   SimOptions o = sim_options_from_json(j);
   o.initial_state = std::move(initial_state);
   o.x0 = std::move(x0);
+  o.out_dir = std::move(out_dir);
+  o.overwrite = overwrite;
   return o;
 }
 

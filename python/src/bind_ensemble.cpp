@@ -99,6 +99,9 @@ void bind_ensemble(py::module_& m) {
       },
       py::arg("dims"), py::arg("n"), py::arg("seed"), py::arg("lhs") = false,
       "n cases from [(name, \"uniform(a, b)\")...] with the specified generator: (names, rows)");
+  m.def("ensemble_memory_budget", &ensemble_memory_budget,
+        "bytes an ensemble's case table and results may take (estimated before allocating)");
+  m.def("set_ensemble_memory_budget", &set_ensemble_memory_budget, py::arg("bytes"));
   m.def(
       "distribution_quantile",
       [](const std::string& text, double u) { return parse_distribution(text).quantile(u); },

@@ -7,6 +7,7 @@
 
 #include "bindings.hpp"
 #include "blocksim/errors.hpp"
+#include "blocksim/files.hpp"
 #include "blocksim/result.hpp"
 #include "blocksim/snapshot.hpp"
 
@@ -50,6 +51,20 @@ std::vector<std::string> signal_names(const Result& r) {
 }  // namespace
 
 void bind_result(py::module_& m) {
+  m.def(
+      "write_file",
+      [](py::handle path, const py::bytes& data) {
+        const std::string where = path_from(path, "path");
+        std::string bytes = data;  // copied with the GIL held
+        py::gil_scoped_release release;
+        write_text_file(where, bytes);
+      },
+      py::arg("path"), py::arg("data"),
+      "writes `data` as the whole file: to a temporary file beside it, renamed when complete "
+      "(blocksim/files.hpp); an Error names the path and the reason, and leaves no file");
+  m.def(
+      "check_output_path", [](const std::string& path) { check_output_path(path); },
+      py::arg("path"), "an Error when `path` cannot be written (checked without opening it)");
   // Whether the engine writes .h5 itself (wheels are built without libhdf5: results.py then
   // writes them through h5py).
   m.attr("has_hdf5") = has_hdf5();

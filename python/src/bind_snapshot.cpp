@@ -38,15 +38,24 @@ void bind_snapshot(py::module_& m) {
             return out;
           },
           "the discrete states (and modes) by block path")
-      .def("save", &save_snapshot, py::arg("path"), "write it as JSON")
+      .def(
+          "save",
+          [](const Snapshot& s, py::handle path) { save_snapshot(s, path_from(path, "path")); },
+          py::arg("path"), "write it as JSON, whole or not at all")
       .def_static(
           "load",
-          [](const std::string& path) { return std::make_shared<Snapshot>(load_snapshot(path)); },
+          [](py::handle path) {
+            return std::make_shared<Snapshot>(load_snapshot(path_from(path, "path")));
+          },
           py::arg("path"), "read a file written by save() or blocksim run --save-state")
       .def("to_dict", [](const Snapshot& s) { return from_json(snapshot_to_json(s)); })
       .def_static(
           "from_dict",
           [](py::handle d) {
+            if (!py::isinstance<py::dict>(d))
+              throw ParamError("data",
+                               "expected a dict (from Snapshot.to_dict()), got " +
+                                   py::str(py::type::of(d).attr("__name__")).cast<std::string>());
             return std::make_shared<Snapshot>(snapshot_from_json(to_json(d), "<dict>"));
           },
           py::arg("data"))

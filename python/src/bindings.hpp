@@ -17,6 +17,8 @@ namespace py = pybind11;
 // Python values (numbers, bools, strings, lists, tuples, dicts, NumPy arrays) as JSON.
 Json to_json(py::handle value);
 py::object from_json(const Json& value);
+// A path argument (str or os.PathLike) as text; a ParamError naming `what` otherwise.
+std::string path_from(py::handle path, const char* what);
 
 // Simulation settings from keyword arguments, as in the "simulation" JSON: a value that cannot be
 // a setting is a ParamError naming it. Two keys are not settings: "initial_state" (a Snapshot)

@@ -7,6 +7,15 @@
 
 namespace blocksim::python {
 
+std::string path_from(py::handle path, const char* what) {
+  try {
+    return py::module_::import("os").attr("fspath")(path).cast<std::string>();
+  } catch (const std::exception&) {
+    throw ParamError(what, "expected a path (str or os.PathLike), got " +
+                               py::str(py::type::of(path).attr("__name__")).cast<std::string>());
+  }
+}
+
 namespace {
 
 // Python values may nest arbitrarily deep or contain themselves: the walk is bounded like the

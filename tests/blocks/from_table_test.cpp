@@ -112,7 +112,7 @@ TEST(FromTable, HostileFilesAreRefusedNamingTheLine) {
     d.add("FromTable", "ft", {{"file", temp_file(name, text)}});
   };
   EXPECT_THROW_MSG(d.add("FromTable", "ft", {{"file", "/nonexistent/x.csv"}}), ParamError,
-                   "parameter \"file\": cannot open \"/nonexistent/x.csv\"");
+                   "parameter \"file\": cannot read \"/nonexistent/x.csv\": No such file");
   EXPECT_THROW_MSG(add("empty.csv", ""), ParamError, "is empty (no header row)");
   EXPECT_THROW_MSG(add("short.csv", "t,a\n0,1\n1\n"), ParamError,
                    "line 3: has 1 fields, the header 2");
@@ -121,7 +121,7 @@ TEST(FromTable, HostileFilesAreRefusedNamingTheLine) {
   EXPECT_THROW_MSG(add("inf.csv", "t,a\n0,1\n1,1e999\n"), ParamError, "line 3: field 2");
   EXPECT_THROW_MSG(add("header.csv", "0,1\n1,2\n"), ParamError, "the header must be t,name1");
   EXPECT_THROW_MSG(add("dup.csv", "t,a,a\n0,1,2\n1,2,3\n"), ParamError,
-                   "line 1: column \"a\" appears twice");
+                   "line 1: a column name appears twice");
   EXPECT_THROW_MSG(
       add("order.csv", "t,a\n0,1\n2,2\n1,3\n"), ParamError,
       "parameter \"file\": must be strictly increasing, but file[2] = 1 follows file[1] = 2");

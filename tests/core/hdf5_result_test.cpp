@@ -169,10 +169,9 @@ TEST(Hdf5Result, AFailedRunSaysSoAndAnEmptyOneHasEmptyDatasets) {
 TEST(Hdf5Result, FailuresAreErrorsNamingTheFileWithNothingOnStderr) {
   const Result r = sample_result(3);
   const std::string path = temp_path("no_such_folder/r.h5");
-  const std::string what = path + ": cannot create the file";
+  const std::string what = path + ": the folder";
   testing::internal::CaptureStderr();
-  EXPECT_THROW_MSG(r.write(path), Error, what.c_str(), "No such file",
-                   "check that the folder exists");
+  EXPECT_THROW_MSG(r.write(path), Error, what.c_str(), "does not exist");
   EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_THROW_MSG(r.write_hdf5(temp_path("x.h5"), 10), ParamError, "gzip_level", "0 (no ");
   EXPECT_NO_THROW(check_result_path("r.h5"));

@@ -38,7 +38,7 @@ TEST(Plugin, DiagramPluginsListLoadsRelativeToTheFile) {
       {"version", 1}, {"plugins", {"missing/libnothing.so"}}, {"blocks", Json::array()}};
   EXPECT_THROW_MSG(load_diagram_json(bad, "inline.json", "/some/dir", allow), DiagramError,
                    "inline.json:/plugins/0",
-                   "plugin \"/some/dir/missing/libnothing.so\": no such file");
+                   "plugin \"/some/dir/missing/libnothing.so\": No such file");
 }
 
 TEST(Plugin, MissingFile) {
@@ -59,7 +59,7 @@ TEST(Plugin, MissingEntryPoint) {
 
 TEST(Plugin, AbiMismatch) {
   EXPECT_THROW_MSG(load_plugin(TEST_ABI_PLUGIN), Error, "built for blocksim plugin ABI 999",
-                   "this blocksim has ABI 2", "rebuild the plugin");
+                   "this blocksim has ABI 3", "rebuild the plugin");
 }
 
 TEST(Plugin, TypeNameClash) {

@@ -35,7 +35,8 @@ TEST(Result, CsvHasHeaderAndFullPrecisionRows) {
   EXPECT_NEAR(y0, 1.0, 1e-12);
   EXPECT_NEAR(y1, 0.1, 1e-12);
   EXPECT_THROW_MSG(r.get("c.y"), DiagramError, "signal \"c.y\" was not logged");
-  EXPECT_THROW_MSG(r.write_csv("/nonexistent-dir/x.csv"), Error, "cannot open for writing");
+  EXPECT_THROW_MSG(r.write_csv("/nonexistent-dir/x.csv"), Error,
+                   "the folder \"/nonexistent-dir\" does not exist");
 }
 
 TEST(Result, StatisticsAreFilled) {

@@ -158,16 +158,15 @@ TEST(SizeLimits, ADenseNewtonMatrixBeyondTheLimitIsRefusedBeforeTheSolverStarts)
   o.log = {"x.y"};
   try {
     simulate(model, o);
-    FAIL() << "expected a SolverError";
-  } catch (const SolverError& e) {
+    FAIL() << "expected a ParamError";
+  } catch (const ParamError& e) {  // a setting that cannot work: bad input, before any step
     const std::string m = e.what();
+    EXPECT_EQ(e.param(), "linear_solver");
     EXPECT_NE(m.find("the dense Newton matrix of 5000 states would hold 2.5e7 entries, more "
                      "than 1.6e7"),
               std::string::npos)
         << m;
     EXPECT_NE(e.hint().find("linear_solver to \"sparse\""), std::string::npos) << e.hint();
-    ASSERT_TRUE(e.partial_result());
-    EXPECT_EQ(e.partial_result()->t.size(), 1u);  // the initial row is kept
   }
   o.linear_solver = LinearSolver::Auto;  // diagonal: auto takes the band (one diagonal)
   const Result r = simulate(model, o);

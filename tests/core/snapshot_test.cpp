@@ -215,7 +215,7 @@ TEST(Snapshot, BadFilesGetClearErrors) {
         "fingerprint": "0", "blocks": [{"path": "a", "type": "Gain", "x": ["one"], "xd": [],
         "work": null, "clocks": []}]})")),
       DiagramError, "/blocks/0/x/0", "expected a number");
-  EXPECT_THROW_MSG(load_snapshot(dir), DiagramError, "is a directory");
+  EXPECT_THROW_MSG(load_snapshot(dir), DiagramError, "is a folder, not a regular file");
   EXPECT_THROW_MSG(load_snapshot(write("d.json", std::string(100, ' ')), 10), DiagramError,
                    "more than the limit");
 

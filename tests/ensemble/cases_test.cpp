@@ -326,7 +326,8 @@ TEST(CasesCsv, LimitsRefused) {
   const std::string big = ::testing::TempDir() + "blocksim_cases_big.csv";
   { std::ofstream(big) << "a\n1\n"; }
   std::filesystem::resize_file(big, (256u << 20) + 1);
-  EXPECT_THROW_MSG(read_case_csv(big), ParamError, "268435457 bytes exceeds the limit of 256 MiB");
+  EXPECT_THROW_MSG(read_case_csv(big), ParamError,
+                   "has 268435457 bytes, more than the limit of 268435456");
   std::filesystem::remove(big);
 }
 
@@ -335,7 +336,7 @@ TEST(CasesCsv, ReadsFiles) {
   EXPECT_EQ(t.names, (std::vector<std::string>{"Kp", "Ki"}));
   ASSERT_EQ(t.size(), 3u);
   EXPECT_EQ(t.rows[2], (std::vector<Json>{3.0, 0.25}));
-  EXPECT_THROW_MSG(read_case_csv("/nonexistent/cases.csv"), ParamError, "cannot open",
+  EXPECT_THROW_MSG(read_case_csv("/nonexistent/cases.csv"), ParamError, "cannot read case file",
                    "/nonexistent/cases.csv");
   EXPECT_THROW_MSG(read_case_csv(BLOCKSIM_SOURCE_DIR "/tests/ensemble/data/bad_cases.csv"),
                    ParamError, "bad_cases.csv:4:", "\"oops\" is not a finite number");

@@ -99,8 +99,7 @@ TEST(ParquetWriter, NanIsStoredAsNull) {
 TEST(ParquetWriter, BadInputIsAnError) {
   const std::string path = temp_path(".parquet");
   const auto dir = fs::temp_directory_path().string();
-  EXPECT_THROW_MSG(write_parquet(dir, {numbers("x", {1})}), Error,
-                   std::string("cannot write Parquet file"), dir);
+  EXPECT_THROW_MSG(write_parquet(dir, {numbers("x", {1})}), Error, dir, std::string("is a folder"));
   EXPECT_THROW_MSG(write_parquet(path, {}), ParamError, std::string("no columns"), path);
   EXPECT_THROW_MSG(write_parquet(path, {numbers("x", {1, 2}), texts("y", {"a"})}), ParamError,
                    "column \"y\" has 1 rows but column \"x\" has 2");
@@ -108,10 +107,10 @@ TEST(ParquetWriter, BadInputIsAnError) {
                    "two columns are named \"x\"");
   EXPECT_THROW_MSG(write_parquet(path, {numbers("", {1})}), ParamError, "empty name");
   EXPECT_FALSE(fs::exists(path));  // input is checked before the file is created
-  // A full disk: the error comes from the write or from the final flush.
+  // A device is refused before anything is written (a full disk: tests/core/files_test.cpp).
   if (fs::exists("/dev/full"))
     EXPECT_THROW_MSG(write_parquet("/dev/full", {numbers("x", {1})}), Error,
-                     std::string("cannot write Parquet file \"/dev/full\""));
+                     std::string("/dev/full: is a device"));
 }
 
 TEST(ParquetWriter, PyarrowReadsTheValues) {

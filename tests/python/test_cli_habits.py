@@ -94,7 +94,7 @@ def test_results_to_a_fifo_are_refused_before_the_run(cli, tmp_path):
         fifo = tmp_path / f"pipe{ext}"
         os.mkfifo(fifo)
         r = run(cli, "run", E1, "-q", "--out", str(fifo))  # once blocked on the FIFO
-        assert r.returncode == 2 and "is not a regular file" in r.stderr, r.stderr
+        assert r.returncode == 2 and "is a FIFO, not a regular file" in r.stderr, r.stderr
         assert "HDF5" not in r.stderr
 
 
@@ -136,7 +136,7 @@ def test_python_writes_the_engines_hdf5_layout(cli, tmp_path):
     r.write(tmp_path / "upper.H5")  # the extension in any case, as the engine takes it
     with h5py.File(tmp_path / "upper.H5", "r") as f:
         assert np.array_equal(f["motor.y"][()], r["motor.y"])
-    with pytest.raises(blocksim.Error, match="cannot create the file"):
+    with pytest.raises(blocksim.Error, match="no-such-folder\" does not exist"):
         r.write(tmp_path / "no-such-folder" / "r.h5")
 
 

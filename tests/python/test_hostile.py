@@ -108,7 +108,7 @@ def test_a_fifo_is_refused_without_blocking(cli, tmp_path):
 
 @pytest.mark.parametrize("path,why", [("/dev/zero", "not a regular file"),
                                       ("/dev/null", "not a regular file"),
-                                      ("/tmp", "is a directory")])
+                                      ("/tmp", "is a folder")])
 def test_devices_and_directories_are_refused(cli, path, why):
     r = run(cli, "validate", path, timeout=10)
     assert r.returncode == 2 and why in r.stderr, r.stderr
@@ -144,6 +144,8 @@ def test_fan_out_bomb_is_stopped_well_under_a_second(cli):
 # --- cost --------------------------------------------------------------------------------
 
 def test_wide_fan_out_and_high_order_transfer_function_validate_quickly(cli, tmp_path):
+    # The largest transfer function allowed (order 1000; 20,000 once hung in balancing) and a
+    # 100,000-way fan-out.
     n = 100000
     fan = {"version": 1,
            "blocks": [{"name": "c", "type": "Constant"}]
@@ -152,7 +154,7 @@ def test_wide_fan_out_and_high_order_transfer_function_validate_quickly(cli, tmp
     tf = {"version": 1, "blocks": [
         {"name": "u", "type": "Step"},
         {"name": "tf", "type": "TransferFunction",
-         "params": {"num": [1.0], "den": [1.0] + [1e-3] * 3000}}],
+         "params": {"num": [1.0], "den": [1.0] + [1e-3] * 1000}}],
         "connections": [["u.y", "tf.u"]]}
     for doc, name in ((fan, "fan.json"), (tf, "tf.json")):
         start = time.monotonic()

@@ -112,6 +112,16 @@ class Block {
   // False when the block declared that it never has time events (then the engine does not ask
   // its next_time_event() at every solver return: O(size) per step for large models).
   bool has_time_events() const { return time_events_; }
+  // Files the block reads and writes, as declared: what `validate` lists and checks, and what
+  // the engine checks before a run (blocksim/files.hpp). A written file is named relative to
+  // the run's output folder ("{run}": the run's number); a read one is a path (the loader
+  // resolves a diagram's relative paths from the diagram's folder).
+  struct FileUse {
+    std::string path;
+    std::string param;  // the parameter that names it
+    bool write = false;
+  };
+  const std::vector<FileUse>& files() const { return files_; }
 
   // --- Jacobian structure and partial derivatives (optional) ---
   // Which of the block's states and input elements each derivative and each output element
@@ -188,6 +198,10 @@ class Block {
   void declare_observer() { observer_ = true; }
   // This block's next_time_event() is always kInfinity (it does not override it).
   void declare_no_time_events() { time_events_ = false; }
+  // Declares a file the block reads or writes (see files()); a written name must be relative
+  // and stay in the output folder (throws ParamError naming `param` otherwise).
+  void declare_file_read(std::string path, std::string param);
+  void declare_file_written(std::string name, std::string param);
   // Declares that `of` depends on `wrt` (after the ports and states they name); returns the
   // entry's index in calc_partials' values. Once a block declares one entry, its pattern is
   // exactly the declared entries. An output may depend only on its feedthrough inputs.
@@ -215,6 +229,7 @@ class Block {
   bool observer_ = false;
   bool time_events_ = true;
   double max_step_ = kInfinity;
+  std::vector<FileUse> files_;
   std::vector<Partial> partials_;
   bool declares_pattern_ = false, provides_partials_ = false, linear_ = false;
   long elements_ = 0;  // declared so far, at most kMaxBlockElements

@@ -9,6 +9,8 @@
 
 namespace blocksim {
 
+struct SimOptions;
+
 // Per-run mutable storage of a block (e.g. a delay's history). Created by Block::make_work(),
 // owned by the simulator, changed only in event handlers and the accepted-step hook.
 class Work {
@@ -21,6 +23,9 @@ class Work {
   // such data.
   virtual bool save(std::vector<double>& out) const;
   virtual bool restore(const double* data, std::size_t n);
+  // Called once when the run ends, also when it failed (with what it computed) or was stopped:
+  // complete what the work writes (a ToFile's file appears now). Throws Error on failure.
+  virtual void finish() {}
 };
 
 // The state of one run at one instant. Laid out by the simulator.
@@ -30,6 +35,7 @@ struct Frame {
   double* xd = nullptr;       // discrete states
   double* signals = nullptr;  // every output port of the model, contiguous
   Work* const* work = nullptr;
+  const SimOptions* options = nullptr;  // the run's settings (blocksim/sim_options.hpp)
 };
 
 // Where one block's pieces sit in the model's buffers; fixed at compile time.
@@ -56,6 +62,8 @@ class Context {
   bool connected(int port) const { return slots_->input_connected[port] != 0; }
   // The block's own output as last computed (valid in event handlers and the step hook).
   const double* output(int port) const { return frame_->signals + slots_->output_offsets[port]; }
+  // The run's settings (include blocksim/sim_options.hpp to read them): e.g. out_dir.
+  const SimOptions& options() const { return *frame_->options; }
   template <class W>
   const W& work() const {
     return static_cast<const W&>(*frame_->work[slots_->index]);

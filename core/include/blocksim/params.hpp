@@ -42,7 +42,10 @@ struct ParamCheck {
   bool allow_infinite = false;       // numbers: accept "inf"/"-inf"
   bool automatic = false;            // numbers: accept "auto", held as kAutomatic
   std::vector<std::string> choices;  // strings: allowed values (empty = any)
-  std::string describe() const;      // "> 0", "in [0, 1]", "one of a, b"
+  // Strings: the path of a file the block reads; a diagram's loader resolves a relative one
+  // from the diagram's folder, as it does subsystem files.
+  bool input_file = false;
+  std::string describe() const;  // "> 0", "in [0, 1]", "one of a, b"
 };
 
 namespace check {
@@ -54,6 +57,7 @@ ParamCheck width();                              // a port width: [1, kMaxPortWi
 ParamCheck open_interval(double lo, double hi);  // lo < x < hi
 ParamCheck extended();  // any number including +-inf (e.g. saturation limits)
 ParamCheck one_of(std::vector<std::string> choices);
+ParamCheck input_file();  // a path read by the block (ParamCheck::input_file)
 // `c`, and also the text "auto" (held as kAutomatic).
 ParamCheck automatic(ParamCheck c);
 }  // namespace check

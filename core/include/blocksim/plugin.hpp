@@ -20,7 +20,8 @@
 // Bumped whenever Block, Context, Registry or the parameter tables change layout or virtuals.
 // 2: Block gained the partials' declarations, linear(), the time-event flag and the element
 // count after 1 (which nothing bumped then: a plugin built against 1 would have been accepted).
-#define BLOCKSIM_PLUGIN_ABI 2
+// 3: ParamCheck::automatic, Block's declared files, Work::finish(), Frame::options.
+#define BLOCKSIM_PLUGIN_ABI 3
 
 #define BLOCKSIM_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))
 

@@ -65,7 +65,15 @@ struct SimOptions {
   // Wall-clock budget in seconds (0: none). When spent, the run stops with a SolverError.
   double timeout = 0.0;
 
-  // Not settings (no table rows): hooks for front ends.
+  // Not settings (no table rows): what only the user decides, and hooks for front ends.
+  // Where files a diagram writes (ToFile) go: names relative to this folder ("": the current
+  // one), never outside it; an existing file there is replaced only with `overwrite` (CLI
+  // --out-dir/--overwrite, Python out_dir=/overwrite=). A diagram file cannot set them.
+  std::string out_dir;
+  bool overwrite = false;
+  // The run's number, "{run}" in the names of files it writes: the case's index in an
+  // ensemble, 0 for a single run.
+  long run_index = 0;
   // Polled on the thread that runs simulate() about every millisecond of wall time, also from
   // inside long solver calls (from the right-hand side); returning true stops the run, which
   // then throws Interrupted with the partial result. Keep it cheap (e.g. read an atomic flag).

@@ -5,20 +5,26 @@
 // (its left and right values, so a jump is two rows at one time). Values are written with 17
 // significant digits (they read back exactly).
 //
-// Runs and files: the file is opened (created or truncated) at the first point of a run, not
-// when the block is built or a model compiled (linearize and trim write nothing), and closed,
-// so flushed, when the run ends. Each run writes through its own Work. "{run}" in the path is
-// replaced by a process-wide run number (0, 1, ... in the order the runs start), so that
-// concurrent runs of one model (an ensemble) write separate files; a path without it that
-// another run still has open is refused (an Error naming the path) rather than interleaved. A run
-// continued from a snapshot writes its file anew. A relative path is relative to the current
-// working directory.
+// Where: the file name is relative to the run's output folder (SimOptions::out_dir, chosen by
+// the user: CLI --out-dir, Python out_dir=; the current folder by default), without "..", and
+// no symbolic link on the way may lead out of it. An existing file is replaced only when the
+// user allows it (SimOptions::overwrite: --overwrite, overwrite=True). "{run}" in the name is
+// the run's number (SimOptions::run_index: the case's index in an ensemble, 0 for one run); an
+// ensemble of several runs needs it. Two blocks of one model writing one name are refused when
+// the model is compiled; two runs writing one file at the same time, when the second starts.
+// All of this is checked before the run starts (docs/diagram-format.md, "Security").
+//
+// Writing: rows go to a temporary file beside the target, which becomes the file when the run
+// ends (also a failed or interrupted run, with the rows up to the stop); a failed write (a full
+// disk) fails the run naming the block and the path, and leaves no file. Nothing is written
+// when the block is built or a model compiled, nor by trim and linearize at the start; a run
+// continued from a snapshot writes its file anew.
 //
 // An observer: no outputs, no states; its hook changes only its Work. Partials: none (nothing
 // depends on it).
 //
 // | ports   | inputs: u (width); no outputs                                                |
-// | params  | file (path, required; "{run}" = run number); width = 1                       |
+// | params  | file (name in the output folder, required; "{run}" = run number); width = 1  |
 // | states  | none (the open file in per-run work)                                         |
 #pragma once
 
@@ -33,8 +39,8 @@ class ToFile : public Block {
  public:
   static constexpr const char* kType = "ToFile";
   static constexpr const char* kDoc =
-      "Writes its input to a CSV file (t,u...) at every accepted point of a run; \"{run}\" in "
-      "the path numbers concurrent runs.";
+      "Writes its input to a CSV file (t,u...) in the output folder at every accepted point of "
+      "a run; \"{run}\" in the name is the run's number.";
   struct Params {
     std::string file;
     int width = 1;

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Dense>
+#include <cstddef>
 #include <vector>
 
 #include "blocksim/block.hpp"
@@ -48,6 +49,10 @@ class TransferFunction : public Block {
   Eigen::RowVectorXd ca_;         // C A, for dy
   double cb_ = 0.0;               // C B
 };
+
+// Highest order of a transfer function (continuous or discrete): its realisation is a dense
+// n x n matrix, and balancing it costs O(n^2) per sweep.
+inline constexpr std::size_t kMaxTransferFunctionOrder = 1000;
 
 // Controllable canonical realisation of num/den (normalised by den[0]); throws ParamError. The
 // same matrices realise a transfer function in z (x[k+1] = A x[k] + B u[k]): `discrete` only

@@ -18,6 +18,14 @@ constexpr long kMaxCsvRows = 10000000;     // case rows of a CSV file
 constexpr long kMaxCsvColumns = 10000;     // columns of a CSV file
 constexpr long kMaxCsvBytes = 256L << 20;  // size of a CSV file (256 MiB)
 
+// The memory an ensemble may claim for its case table and its results (bytes, estimated before
+// anything is allocated; default 2 GiB): beyond it, a ParamError gives the count and the bytes.
+// Raised by the user (CLI sweep --max-memory, Python sweep(max_memory=)); process-wide.
+std::size_t ensemble_memory_budget();
+void set_ensemble_memory_budget(std::size_t bytes);
+// Throws ParamError when `rows` cases of `columns` values would exceed the budget.
+void check_case_table_memory(std::size_t rows, std::size_t columns, const char* what);
+
 // One column per parameter, one row per case; values are JSON: numbers, or arrays for
 // array-valued parameters (a TransferFunction's "den").
 struct CaseTable {

@@ -19,13 +19,16 @@
 
 namespace blocksim {
 
+// Most worker threads an ensemble starts: beyond the cores they only cost memory (a stack each).
+inline constexpr int kMaxJobs = 1024;
+
 struct EnsembleSpec {
   std::vector<std::string> metrics;  // signals whose step metrics each case measures
   StepSpec step;                     // how (final value, bands, derivative...)
   std::vector<std::string> finals;   // signals whose values at the end each case returns
   std::vector<std::string> traces;   // signals each case returns at trace_times
   std::vector<double> trace_times;   // the traces' grid (the runs log on it)
-  int jobs = 0;                      // worker threads; 0: every core
+  int jobs = 0;                      // worker threads; 0: every core; at most kMaxJobs
   // Polled on the calling thread about every 5 ms: true stops the ensemble (running cases stop
   // where they are and are reported as interrupted, the others as not run).
   std::function<bool()> interrupt;
