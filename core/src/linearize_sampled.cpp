@@ -249,7 +249,7 @@ void local_model(ModelEval& ev, Sampled& s) {
   Eigen::VectorXd zk(nk), dzk(nk);
   for (Eigen::Index a = 0; a < nk; ++a) {
     for (Eigen::Index b = 0; b < nk; ++b) A(a, b) = Fz(kept[a], kept[b]);
-    B.row(a) = Fu.row(kept[a]);
+    if (B.cols() > 0) B.row(a) = Fu.row(kept[a]);  // (a row of no columns: see below)
     Ck.col(a) = C.col(kept[a]);
     zk[a] = z0[kept[a]];
     dzk[a] = change[kept[a]];
@@ -298,6 +298,14 @@ Matrix block_diagonal(const std::vector<Sampled>& blocks, Matrix StateSpaceMatri
     c += P.cols();
   }
   return M;
+}
+
+// m.block(...) as a copy. Eigen forms a block of a matrix without elements by offsetting its null
+// data pointer (undefined behaviour, which UBSan reports): empty pieces are made, not cut.
+Matrix piece(const Matrix& m, Eigen::Index row, Eigen::Index col, Eigen::Index rows,
+             Eigen::Index cols) {
+  if (rows == 0 || cols == 0) return Matrix(rows, cols);
+  return m.block(row, col, rows, cols);
 }
 
 }  // namespace
@@ -359,7 +367,9 @@ LinearModel Run::sampled_model_here(const std::vector<AnalysisPoint>& in,
   const double scale = std::max({1.0, largest(C), largest(D)});
   for (Eigen::Index e = 0; e < nd; ++e) {
     const Eigen::Index row = p + r + e;
-    if (largest(C.row(row)) > 1e-9 * scale || largest(D.row(row)) > 1e-9 * scale)
+    // (Eigen's row of a matrix without columns offsets a null pointer: empty parts skipped.)
+    if ((nc > 0 && largest(C.row(row)) > 1e-9 * scale) ||
+        (D.cols() > 0 && largest(D.row(row)) > 1e-9 * scale))
       throw DiagramError("linearize: " + blocks[yd_owner[e]].who +
                              ": its output moves between its sample hits (it reads continuous "
                              "signals directly), which a sampled-data model cannot hold",
@@ -394,8 +404,8 @@ LinearModel Run::sampled_model_here(const std::vector<AnalysisPoint>& in,
     const int o = ud_offsets[k], e = yd_index[o];
     if (!user_opened[o] && e < 0) continue;
     const Eigen::Index row = p + k;
-    part.C.row(row).setZero();
-    part.D.row(row).setZero();
+    if (part.C.cols() > 0) part.C.row(row).setZero();
+    if (part.D.cols() > 0) part.D.row(row).setZero();
     injected_at(o, row);
     if (!user_opened[o]) part.D(row, m_in + e) = 1.0;
   }
@@ -419,11 +429,11 @@ LinearModel Run::sampled_model_here(const std::vector<AnalysisPoint>& in,
   const Eigen::Index nz = Az.rows();
 
   // Connected (see the top of the file).
-  const Matrix Bw = part.B.leftCols(m_in), By = part.B.rightCols(nd);
-  const Matrix Cy = part.C.topRows(p), Dyw = part.D.topLeftCorner(p, m_in),
-               Dyy = part.D.topRightCorner(p, nd);
-  const Matrix Cu = part.C.bottomRows(r), Duw = part.D.bottomLeftCorner(r, m_in),
-               Duy = part.D.bottomRightCorner(r, nd);
+  const Matrix Bw = piece(part.B, 0, 0, nc, m_in), By = piece(part.B, 0, m_in, nc, nd);
+  const Matrix Cy = piece(part.C, 0, 0, p, nc), Dyw = piece(part.D, 0, 0, p, m_in),
+               Dyy = piece(part.D, 0, m_in, p, nd);
+  const Matrix Cu = piece(part.C, p, 0, r, nc), Duw = piece(part.D, p, 0, r, m_in),
+               Duy = piece(part.D, p, m_in, r, nd);
   Matrix Yx = Dz * Cu, Yz = Cz, Yw = Dz * Duw;
   if (nd > 0) {
     Eigen::FullPivLU<Matrix> lu(Matrix::Identity(nd, nd) - Dz * Duy);
@@ -433,9 +443,9 @@ LinearModel Run::sampled_model_here(const std::vector<AnalysisPoint>& in,
           "linearize: the sampled blocks pass their inputs through to their "
           "outputs around a loop without delay",
           "put a UnitDelay in the loop");
-    Yx = lu.solve(Yx);
-    Yz = lu.solve(Yz);
-    Yw = lu.solve(Yw);
+    // Eigen's triangular solve of a right-hand side without columns reads a null pointer.
+    for (Matrix* rhs : {&Yx, &Yz, &Yw})
+      if (rhs->cols() > 0) *rhs = lu.solve(*rhs);
   }
   const Matrix Ux = Cu + Duy * Yx, Uz = Duy * Yz, Uw = Duw + Duy * Yw;
   Matrix Acl(nc + nz, nc + nz), Bcl(nc + nz, m_in), Ccl(p, nc + nz), Dcl(p, m_in);
