@@ -17,8 +17,41 @@ option(BLOCKSIM_FUZZ "Build the libFuzzer targets (tests/fuzz/; clang only, ASan
 option(BLOCKSIM_BUILD_EXAMPLES "Build the C++ examples (examples/)" ON)
 option(BLOCKSIM_WITH_HDF5 "HDF5 result files (.h5) through libhdf5 (off in wheels)" ON)
 
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
-             sunmatrixband sunlinsolband sunmatrixsparse sunlinsolklu)
+# SUNDIALS: "bundled" (the default) is the static -O2 build that .ci/sundials.sh makes from
+# Debian's own source package into $BLOCKSIM_SUNDIALS_PREFIX (Debian's libsundials is compiled
+# without optimisation: docs/design.md, "SUNDIALS from source"); "system" is any installed
+# SUNDIALS 6.4, for a distribution that builds it properly.
+set(BLOCKSIM_SUNDIALS "bundled" CACHE STRING "SUNDIALS to use: bundled (.ci/sundials.sh) or system")
+set_property(CACHE BLOCKSIM_SUNDIALS PROPERTY STRINGS bundled system)
+set(BLOCKSIM_SUNDIALS_COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense sunmatrixband
+    sunlinsolband sunmatrixsparse sunlinsolklu)
+if(BLOCKSIM_SUNDIALS STREQUAL "bundled")
+  set(BLOCKSIM_SUNDIALS_PREFIX "$ENV{BLOCKSIM_SUNDIALS_PREFIX}" CACHE PATH
+      "the prefix .ci/sundials.sh installed SUNDIALS into")
+  # The environment (.ci/build-env.sh) wins over an older cached prefix: a change of the
+  # script or its flags makes a new prefix, which existing build folders must follow.
+  if(DEFINED ENV{BLOCKSIM_SUNDIALS_PREFIX} AND
+     NOT "$ENV{BLOCKSIM_SUNDIALS_PREFIX}" STREQUAL "${BLOCKSIM_SUNDIALS_PREFIX}")
+    set(BLOCKSIM_SUNDIALS_PREFIX "$ENV{BLOCKSIM_SUNDIALS_PREFIX}" CACHE PATH
+        "the prefix .ci/sundials.sh installed SUNDIALS into" FORCE)
+  endif()
+  set(SUNDIALS_DIR "${BLOCKSIM_SUNDIALS_PREFIX}/lib/cmake/sundials" CACHE PATH "" FORCE)
+  find_package(SUNDIALS 6.4 CONFIG COMPONENTS ${BLOCKSIM_SUNDIALS_COMPONENTS}
+               PATHS "${BLOCKSIM_SUNDIALS_PREFIX}" NO_DEFAULT_PATH)
+  if(NOT SUNDIALS_FOUND)
+    message(FATAL_ERROR "the bundled SUNDIALS is not at \"${BLOCKSIM_SUNDIALS_PREFIX}\": build it "
+                        "with `bash .ci/sundials.sh` (.ci/setup.sh does; its prefix is set by "
+                        "`source .ci/build-env.sh`), or configure with -DBLOCKSIM_SUNDIALS=system")
+  endif()
+elseif(BLOCKSIM_SUNDIALS STREQUAL "system")
+  if(SUNDIALS_DIR MATCHES "/blocksim/sundials-")  # left by a bundled configuration
+    unset(SUNDIALS_DIR CACHE)
+  endif()
+  find_package(SUNDIALS 6.4 REQUIRED CONFIG COMPONENTS ${BLOCKSIM_SUNDIALS_COMPONENTS})
+else()
+  message(FATAL_ERROR "BLOCKSIM_SUNDIALS must be bundled or system, got \"${BLOCKSIM_SUNDIALS}\"")
+endif()
+message(STATUS "SUNDIALS ${SUNDIALS_VERSION} (${BLOCKSIM_SUNDIALS}): ${SUNDIALS_DIR}")
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(muparser REQUIRED)

@@ -27,6 +27,9 @@ venv_log=$(mktemp)
 venv_pid=$!
 
 source .ci/build-env.sh
+# SUNDIALS at -O2 from Debian's source package, once per version and flags (cached outside the
+# clone; about 20 s on two cores).
+bash .ci/sundials.sh
 echo "== building blocksim (build/)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build-configure.log 2>&1 || { cat build-configure.log; exit 1; }
 rm -f build-configure.log

@@ -37,8 +37,8 @@ trap 'rm -rf "$wheels"' EXIT
 if command -v ccache > /dev/null; then ccache --zero-stats > /dev/null; fi
 .venv/bin/python -m pip wheel -q . -w "$wheels/built" --no-deps
 if command -v ccache > /dev/null; then ccache --show-stats | grep -Ei "hits|misses" || true; fi
-# SUNDIALS, KLU and muParser copied into the wheel (blocksim.libs/), with the manylinux tag this
-# glibc allows.
+# KLU and muParser copied into the wheel (blocksim.libs/; SUNDIALS is static inside
+# libblocksim), with the manylinux tag this glibc allows.
 PATH="$PWD/.venv/bin:$PATH" .venv/bin/auditwheel repair -w "$wheels" "$wheels"/built/blocksim-*.whl \
   2>&1 | tail -n 1  # (patchelf, from the venv, on PATH)
 .venv/bin/python -m pip install -q --force-reinstall --no-deps "$wheels"/blocksim-*.whl

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The wheel as a user gets it: a fresh virtual environment outside the repository, no
-# LD_LIBRARY_PATH, nothing from the build tree. Installs the repaired wheel (SUNDIALS, KLU and
-# muParser bundled by auditwheel) and checks that every library its programs load is either in
+# LD_LIBRARY_PATH, nothing from the build tree. Installs the repaired wheel (KLU and muParser
+# bundled by auditwheel, SUNDIALS linked into libblocksim) and checks that every library its programs load is either in
 # the installed package or a base system library (glibc, libstdc++, libgcc), so that it runs on
 # a machine without the -dev packages; then runs a diagram with the `blocksim` console script and
 # from Python, and the paper job (python -m blocksim.paper, as docs/paper.md documents it), which
@@ -41,6 +41,13 @@ for elf in "$pkg"/*.so* "$pkg"/bin/blocksim; do
   done < <(ldd "$elf" | sed 's/^[[:space:]]*//')
 done
 echo "wheel: every library needed is in the package or the base system"
+# SUNDIALS is linked into libblocksim statically (the -O2 build of .ci/sundials.sh), so no
+# libsundials is needed at all, neither the system's nor a copy.
+if ldd "$pkg"/libblocksim*.so* | grep -q sundials; then
+  echo "wheel: libblocksim loads a shared SUNDIALS; the bundled static one was expected"
+  exit 1
+fi
+echo "wheel: SUNDIALS inside libblocksim (static, -O2), no libsundials loaded"
 
 # The console script (the C++ command line) and the Python API on the same diagram.
 venv/bin/blocksim --version

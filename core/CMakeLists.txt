@@ -55,6 +55,12 @@ target_link_libraries(blocksim
 # A fused multiply-add would round once where SUNDIALS' own kernels round twice.
 set_source_files_properties(src/sundials_kernels.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 set_target_properties(blocksim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+# The bundled SUNDIALS is linked in statically and kept private: its symbols are not exported,
+# so a process that also loads another SUNDIALS (a system one, another package's) keeps both
+# apart.
+if(BLOCKSIM_SUNDIALS STREQUAL "bundled")
+  target_link_options(blocksim PRIVATE "LINKER:--exclude-libs,ALL")
+endif()
 if(BLOCKSIM_WITH_HDF5)
   target_sources(blocksim PRIVATE src/hdf5_writer.cpp)
   target_link_libraries(blocksim PRIVATE ${BLOCKSIM_HDF5_LIBRARIES})
