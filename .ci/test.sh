@@ -62,5 +62,6 @@ phase "benchmarks (informational, never an assertion)"
 ./build/benchmarks/bench_ensemble 3
 ./build/benchmarks/bench_lag_chain 3
 ./build/benchmarks/bench_loops 3
+./build/benchmarks/bench_events 3
 .venv/bin/python benchmarks/ensemble_dask.py 4000
 phase "done"

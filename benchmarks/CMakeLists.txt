@@ -31,3 +31,8 @@ add_executable(bench_loops loops_bench.cpp)
 target_link_libraries(bench_loops PRIVATE blocksim SUNDIALS::cvode SUNDIALS::nvecserial
                       SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband SUNDIALS::sunmatrixsparse
                       SUNDIALS::sunlinsolklu blocksim_warnings)
+
+# Events at scale: M relay loops (N = 2M zero crossings) against hand-written CVODE root finding.
+add_executable(bench_events events_bench.cpp)
+target_link_libraries(bench_events PRIVATE blocksim SUNDIALS::cvode SUNDIALS::nvecserial
+                      SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband blocksim_warnings)
