@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 #include <streambuf>
+#include <vector>
 
 #include "blocksim/errors.hpp"
 
@@ -224,20 +225,27 @@ void write_text_file(const std::string& path, std::string_view text, bool overwr
   f.commit();
 }
 
+std::vector<std::string> name_parts(const std::string& name) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (;;) {
+    const auto slash = name.find('/', start);
+    std::string part = name.substr(start, slash == std::string::npos ? slash : slash - start);
+    if (!part.empty() && part != ".") parts.push_back(std::move(part));
+    if (slash == std::string::npos) return parts;
+    start = slash + 1;
+  }
+}
+
 std::string relative_name_problem(const std::string& name) {
   if (name.empty()) return "is empty";
   if (name.find('\0') != std::string::npos) return "contains a NUL byte";
   if (name[0] == '/') return "is an absolute path";
   if (name.back() == '/') return "names a folder, not a file";
-  std::size_t start = 0;
-  for (;;) {
-    const auto slash = name.find('/', start);
-    const std::string_view part(name.data() + start,
-                                (slash == std::string::npos ? name.size() : slash) - start);
+  const auto parts = name_parts(name);
+  if (parts.empty()) return "names no file";
+  for (const std::string& part : parts)
     if (part == "..") return "goes up a folder (\"..\")";
-    if (slash == std::string::npos) break;
-    start = slash + 1;
-  }
   return "";
 }
 
@@ -254,24 +262,20 @@ std::string resolve_output_name(const std::string& out_dir, const std::string& n
     rel.replace(at, 5, std::to_string(run_index));
   const std::string root = out_dir.empty() ? "." : out_dir;
   struct stat st {};
-  if (::stat(root.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+  const bool exists = ::stat(root.c_str(), &st) == 0;
+  if (!exists || !S_ISDIR(st.st_mode))
     throw Error("the output folder \"" + excerpt(root, 200) + "\" " +
-                    (errno == ENOENT ? "does not exist" : "is not a folder"),
+                    (exists            ? "is not a folder"
+                     : errno == ENOENT ? "does not exist"
+                                       : reason(errno)),
                 "create it first");
   // Every folder below out_dir, and the file, must be what it says: no symbolic link may lead
   // the write elsewhere.
   std::string path = root;
-  std::size_t start = 0;
-  for (;;) {
-    const auto slash = rel.find('/', start);
-    const std::string part = rel.substr(start, slash == std::string::npos ? slash : slash - start);
-    start = slash + 1;
-    if (part.empty() || part == ".") {
-      if (slash == std::string::npos) break;
-      continue;
-    }
-    path += "/" + part;
-    const bool last = slash == std::string::npos;
+  const auto parts = name_parts(rel);
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    path += "/" + parts[i];
+    const bool last = i + 1 == parts.size();
     if (::lstat(path.c_str(), &st) != 0) {
       if (errno == ENOENT && last) break;  // a new file
       throw Error(shown + ": \"" + excerpt(path, 200) +
@@ -292,10 +296,8 @@ std::string resolve_output_name(const std::string& out_dir, const std::string& n
         throw Error(shown + ": \"" + excerpt(path, 200) + "\" exists",
                     "allow replacing files the diagram writes (--overwrite, overwrite=True), or "
                     "choose another output folder");
-      break;
     }
   }
-  if (path == root) throw Error(shown + " names no file", "");
   return path;
 }
 

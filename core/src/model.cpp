@@ -388,15 +388,7 @@ void check_written_files(const std::vector<FlatBlock>& blocks) {
     for (const Block::FileUse& f : blocks[b].block->files()) {
       if (!f.write) continue;
       std::string key;
-      std::size_t start = 0;
-      for (;;) {
-        const auto slash = f.path.find('/', start);
-        const std::string part =
-            f.path.substr(start, slash == std::string::npos ? slash : slash - start);
-        if (!part.empty() && part != ".") key += (key.empty() ? "" : "/") + part;
-        if (slash == std::string::npos) break;
-        start = slash + 1;
-      }
+      for (const std::string& part : name_parts(f.path)) key += (key.empty() ? "" : "/") + part;
       const auto [it, first] = writer.emplace(key, b);
       if (!first)
         throw DiagramError(describe_block(blocks[b].path, blocks[b].type) + " and " +

@@ -168,6 +168,8 @@ TEST(OutputName, StaysInsideTheOutputFolder) {
   EXPECT_EQ(relative_name_problem("a/../../x"), "goes up a folder (\"..\")");
   EXPECT_EQ(relative_name_problem("a..b/x..csv"), "");  // dots in names are fine
   EXPECT_EQ(relative_name_problem(""), "is empty");
+  EXPECT_EQ(relative_name_problem("."), "names no file");
+  EXPECT_EQ(name_parts("./a//b/."), (std::vector<std::string>{"a", "b"}));
   EXPECT_EQ(relative_name_problem(std::string("x\0.csv", 6)), "contains a NUL byte");
   const fs::path dir = fresh_dir("names"), outside = fresh_dir("names_outside");
   fs::create_directory(dir / "sub");
@@ -183,6 +185,8 @@ TEST(OutputName, StaysInsideTheOutputFolder) {
   EXPECT_THROW_MSG(resolve_output_name(dir.string(), "r.csv", 0, false), Error, "exists",
                    "--overwrite");
   EXPECT_NO_THROW(resolve_output_name(dir.string(), "r.csv", 0, true));
+  EXPECT_THROW_MSG(resolve_output_name(dir.string(), "sub/.", 0, true), Error,
+                   "is a folder, not a regular file");
   EXPECT_THROW_MSG(resolve_output_name((dir / "nowhere").string(), "r.csv", 0, true), Error,
                    "the output folder", "does not exist");
   EXPECT_TRUE(entries(outside).empty());

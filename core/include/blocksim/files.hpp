@@ -13,6 +13,7 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace blocksim {
 
@@ -70,6 +71,10 @@ class OutputFile {
 
 // Writes `text` as the whole file at `path` through an OutputFile; throws Error.
 void write_text_file(const std::string& path, std::string_view text, bool overwrite = true);
+
+// The components of a slash-separated name, without empty and "." ones ("./a//b" -> a, b): how
+// names of diagram-written files are compared and walked.
+std::vector<std::string> name_parts(const std::string& name);
 
 // Files a diagram writes are named relative to the run's output folder. Why `name` is not such
 // a name, or "": empty, a NUL byte, an absolute path, a ".." component, or a trailing "/".
