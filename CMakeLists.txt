@@ -17,7 +17,7 @@ option(BLOCKSIM_FUZZ "Build the libFuzzer targets (tests/fuzz/; clang only, ASan
 option(BLOCKSIM_BUILD_EXAMPLES "Build the C++ examples (examples/)" ON)
 option(BLOCKSIM_WITH_HDF5 "HDF5 result files (.h5) through libhdf5 (off in wheels)" ON)
 
-# SUNDIALS: "bundled" (the default) is the static -O2 build that .ci/sundials.sh makes from
+# SUNDIALS: "bundled" (the default) is the static -O3 build that .ci/sundials.sh makes from
 # Debian's own source package into $BLOCKSIM_SUNDIALS_PREFIX (Debian's libsundials is compiled
 # without optimisation: docs/design.md, "SUNDIALS from source"); "system" is any installed
 # SUNDIALS 6.4, for a distribution that builds it properly.

@@ -10,10 +10,10 @@ fi
 # Only for build folders configured from scratch: an existing one keeps its own.
 export CMAKE_GENERATOR=${CMAKE_GENERATOR:-Ninja}
 export CC=${CC:-gcc} CXX=${CXX:-g++}
-# SUNDIALS built from Debian's source package at -O2 (.ci/sundials.sh), in a prefix named by its
+# SUNDIALS built from Debian's source package at -O3 (.ci/sundials.sh), in a prefix named by its
 # version and a hash of the script and flags, outside the clone (so that fresh clones share it).
 export BLOCKSIM_SUNDIALS_VERSION=${BLOCKSIM_SUNDIALS_VERSION:-6.4.1+dfsg1-3}
-export BLOCKSIM_SUNDIALS_CFLAGS=${BLOCKSIM_SUNDIALS_CFLAGS:-"-O2 -DNDEBUG"}
+export BLOCKSIM_SUNDIALS_CFLAGS=${BLOCKSIM_SUNDIALS_CFLAGS:-"-O3 -DNDEBUG"}
 if [ -z "${BLOCKSIM_SUNDIALS_PREFIX:-}" ]; then
   _sundials_hash=$( (cat "$(dirname "${BASH_SOURCE[0]}")/sundials.sh"
     echo "$BLOCKSIM_SUNDIALS_VERSION $BLOCKSIM_SUNDIALS_CFLAGS") |

@@ -27,7 +27,7 @@ venv_log=$(mktemp)
 venv_pid=$!
 
 source .ci/build-env.sh
-# SUNDIALS at -O2 from Debian's source package, once per version and flags (cached outside the
+# SUNDIALS optimised (-O3) from Debian's source package, once per version and flags (cached outside the
 # clone; about 20 s on two cores).
 bash .ci/sundials.sh
 echo "== building blocksim (build/)"

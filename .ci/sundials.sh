@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the parts of SUNDIALS blocksim uses (CVODE, CVODES, KINSOL, the serial vector, dense,
-# band, sparse and KLU solvers), static and position-independent, at -O2, from Debian's own
+# band, sparse and KLU solvers), static and position-independent, at -O3, from Debian's own
 # source package (the same 6.4.1 and Debian patches as libsundials-dev, which Debian compiles
 # without optimisation: docs/design.md, "SUNDIALS from source"). Installs into a cached prefix
 # ($BLOCKSIM_SUNDIALS_PREFIX, from build-env.sh: its name holds the version and a hash of this
@@ -33,13 +33,14 @@ bash .ci/apt-install.sh dpkg-dev libsuitesparse-dev cmake ninja-build
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-echo "== SUNDIALS $BLOCKSIM_SUNDIALS_VERSION from Debian's source package, -O2, into $prefix"
+echo "== SUNDIALS $BLOCKSIM_SUNDIALS_VERSION from Debian's source package, $BLOCKSIM_SUNDIALS_CFLAGS, into $prefix"
 (cd "$work" && apt-get source -qq "sundials=$BLOCKSIM_SUNDIALS_VERSION" > /dev/null 2>&1) || {
   echo "sundials.sh: apt-get source sundials=$BLOCKSIM_SUNDIALS_VERSION failed" >&2
   exit 1
 }
 src=$(find "$work" -maxdepth 1 -mindepth 1 -type d -name 'sundials-*' | head -n 1)
-# CMAKE_BUILD_TYPE=Release with its flags replaced: -O2 as dpkg-buildflags would give, NDEBUG.
+# CMAKE_BUILD_TYPE=Release with its flags replaced by $BLOCKSIM_SUNDIALS_CFLAGS (SUNDIALS' own
+# Release flags, -O3 -DNDEBUG: docs/design.md, "SUNDIALS from source").
 # The compiler launcher is left out: these objects are built once per prefix.
 env -u CMAKE_C_COMPILER_LAUNCHER -u CMAKE_CXX_COMPILER_LAUNCHER \
   cmake -S "$src" -B "$work/build" -G Ninja \

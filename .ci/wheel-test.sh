@@ -41,13 +41,13 @@ for elf in "$pkg"/*.so* "$pkg"/bin/blocksim; do
   done < <(ldd "$elf" | sed 's/^[[:space:]]*//')
 done
 echo "wheel: every library needed is in the package or the base system"
-# SUNDIALS is linked into libblocksim statically (the -O2 build of .ci/sundials.sh), so no
+# SUNDIALS is linked into libblocksim statically (the optimised build of .ci/sundials.sh), so no
 # libsundials is needed at all, neither the system's nor a copy.
 if ldd "$pkg"/libblocksim*.so* | grep -q sundials; then
   echo "wheel: libblocksim loads a shared SUNDIALS; the bundled static one was expected"
   exit 1
 fi
-echo "wheel: SUNDIALS inside libblocksim (static, -O2), no libsundials loaded"
+echo "wheel: SUNDIALS inside libblocksim (static, optimised), no libsundials loaded"
 
 # The console script (the C++ command line) and the Python API on the same diagram.
 venv/bin/blocksim --version

@@ -19,7 +19,7 @@
 #include "blocksim/model.hpp"
 #include "blocksim/simulator.hpp"
 #include "dc_motor_model.hpp"
-#include "handwritten_dc_motor.hpp"
+#include "handwritten.hpp"
 #include "timing.hpp"
 
 namespace {
@@ -83,7 +83,7 @@ int memory_mode(const std::string& mode) {
   } else if (mode == "engine-long") {  // 100x the simulated time, same number of samples
     blocksim::simulate(dc_motor::pi_loop(), options(50.0));
   } else if (mode == "handwritten") {
-    handwritten::run_dc_motor(0.5, 1e-3);
+    handwritten::run_dc_motor(0.5, 1e-3, dc_motor::Params{}.kp, false, true);
   } else if (mode != "baseline") {
     return 2;
   }
@@ -97,73 +97,71 @@ int main(int argc, char** argv) {
   if (argc == 3 && std::strcmp(argv[1], "--memory") == 0) return memory_mode(argv[2]);
   const int reps = argc > 1 ? std::max(3, std::atoi(argv[1])) : 201;
   using clock = std::chrono::steady_clock;
+  const double kp = dc_motor::Params{}.kp;
 
   const blocksim::Model model(dc_motor::pi_loop());  // compile once, as a user re-running would
   const blocksim::SimOptions opt = options(0.5);
   const blocksim::Model tf_model(tf_pid_loop());
-  std::vector<double> t_engine, t_hand, t_hand_kernels, t_engine_compile, t_tf;
+  std::vector<double> t_engine, t_exact, t_dq, t_engine_compile, t_tf;
   blocksim::Result rt;
   blocksim::Result r;
-  handwritten::Output h, hk;
-  for (int i = 0; i < reps; ++i) {  // interleaved, so drifts of the machine hit both alike
+  handwritten::DcMotor h, hq;
+  auto us = [](clock::time_point a, clock::time_point b) {
+    return std::chrono::duration<double, std::micro>(b - a).count();
+  };
+  for (int i = 0; i < reps; ++i) {  // interleaved, so drifts of the machine hit all alike
     auto t0 = clock::now();
     r = blocksim::simulate(model, opt);
     auto t1 = clock::now();
-    h = handwritten::run_dc_motor(0.5, 1e-3);
+    h = handwritten::run_dc_motor(0.5, 1e-3, kp, false, true);
     auto t2 = clock::now();
-    blocksim::simulate(dc_motor::pi_loop(), opt);
+    hq = handwritten::run_dc_motor(0.5, 1e-3, kp, false, false);
     auto t3 = clock::now();
-    rt = blocksim::simulate(tf_model, opt);
+    blocksim::simulate(dc_motor::pi_loop(), opt);
     auto t4 = clock::now();
-    hk = handwritten::run_dc_motor(0.5, 1e-3, dc_motor::Params{}.kp, false, true);
+    rt = blocksim::simulate(tf_model, opt);
     auto t5 = clock::now();
-    t_hand_kernels.push_back(std::chrono::duration<double, std::micro>(t5 - t4).count());
-    t_tf.push_back(std::chrono::duration<double, std::micro>(t4 - t3).count());
-    t_engine.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    t_hand.push_back(std::chrono::duration<double, std::micro>(t2 - t1).count());
-    t_engine_compile.push_back(std::chrono::duration<double, std::micro>(t3 - t2).count());
+    t_engine.push_back(us(t0, t1));
+    t_exact.push_back(us(t1, t2));
+    t_dq.push_back(us(t2, t3));
+    t_engine_compile.push_back(us(t3, t4));
+    t_tf.push_back(us(t4, t5));
   }
   double max_diff = 0;
   const auto angle = r.column("angle.y");
   for (std::size_t i = 0; i < angle.size() && i < h.angle.size(); ++i)
     max_diff = std::max(max_diff, std::fabs(angle[i] - h.angle[i]));
 
-  const double me = median(t_engine), mh = median(t_hand), mc = median(t_engine_compile);
+  const double me = median(t_engine), mh = median(t_exact), mq = median(t_dq),
+               mc = median(t_engine_compile), best = std::min(mh, mq);
+  const bench::Reference deb_exact = bench::debian_reference(reps, "dc_motor 1");
+  const bench::Reference deb_dq = bench::debian_reference(reps, "dc_motor 0");
   std::printf("DC-motor PI loop, t = [0, 0.5] s, 501 outputs, BDF, rtol 1e-6, atol 1e-9, %d runs\n",
               reps);
   std::printf(
-      "  hand-written CVODE : median %9.1f us  (%ld steps, %ld RHS evaluations, %ld Jacobians: "
-      "CVODE's difference quotients)\n",
-      mh, h.steps, h.rhs_evals, h.jac_evals);
+      "  hand-written CVODE, exact Jacobian: median %9.1f us  (%ld steps, %ld RHS evaluations, "
+      "%ld Jacobians); on Debian's SUNDIALS %9.1f us\n",
+      mh, h.steps, h.rhs_evals, h.jac_evals, 1e6 * deb_exact.seconds);
+  std::printf(
+      "  hand-written CVODE, difference quotients: median %9.1f us  (%ld steps, %ld RHS "
+      "evaluations, %ld Jacobians); on Debian's SUNDIALS %9.1f us\n",
+      mq, hq.steps, hq.rhs_evals, hq.jac_evals, 1e6 * deb_dq.seconds);
   std::printf(
       "  blocksim (compiled): median %9.1f us  (%ld steps, %ld RHS evaluations, %ld Jacobians: "
       "%s)\n",
       me, r.stats.steps, r.stats.rhs_evals, r.stats.jac_evals, r.jacobian.c_str());
-  const double mk = median(t_hand_kernels);
-  std::printf(
-      "  hand-written CVODE with the engine's SUNDIALS kernels: median %9.1f us  (%ld steps)\n", mk,
-      hk.steps);
   std::printf("  blocksim (build + compile + run): median %9.1f us\n", mc);
-  std::printf("  ratio engine / hand-written: %.3f   (build+compile+run: %.3f)\n", me / mh,
-              mc / mh);
-  // SUNDIALS as Debian ships it is built without optimisation; the engine brings its own
-  // kernels for CVODE's vector and dense-matrix work. Against the hand-written program given
-  // the same kernels, what remains is the engine's own overhead.
-  std::printf("  ratio engine / hand-written with the same kernels: %.3f\n", me / mk);
-  // The step counts differ by a few per cent (the exact Jacobian and CVODE's difference
-  // quotients differ in the last bits, which BDF's step control amplifies): per step, the
-  // engine's own overhead shows without that noise.
-  std::printf(
-      "  per step: hand-written %.3f us (same kernels: %.3f us), blocksim %.3f us, ratio %.3f "
-      "(same kernels: %.3f)\n",
-      mh / h.steps, mk / hk.steps, me / r.stats.steps, (me / r.stats.steps) / (mh / h.steps),
-      (me / r.stats.steps) / (mk / hk.steps));
+  std::printf("  ratio engine / faster hand-written: %.3f   (build+compile+run: %.3f)\n", me / best,
+              mc / best);
+  // Both use exact Jacobians, but the engine's comes in a different order of the same sums, so
+  // the last bits differ and BDF's step control may take a few more or fewer steps: per step,
+  // the engine's own overhead shows without that noise.
+  std::printf("  per step: hand-written %.3f us, blocksim %.3f us, ratio %.3f\n", mh / h.steps,
+              me / r.stats.steps, (me / r.stats.steps) / (mh / h.steps));
   std::printf("  max |angle difference| on the 1 ms grid: %.2e\n", max_diff);
-  std::printf("  hand-written with the engine's kernels gives the same results bitwise: %s\n",
-              hk.angle == h.angle && hk.steps == h.steps ? "yes" : "NO");
   const double mt = median(t_tf);
   std::printf("  TransferFunction + PID blocks: median %9.1f us  (%ld steps)  ratio %.3f\n", mt,
-              rt.stats.steps, mt / mh);
+              rt.stats.steps, mt / best);
 
   const long base = measure_in_child(argv[0], "baseline");
   const long eng = measure_in_child(argv[0], "engine");

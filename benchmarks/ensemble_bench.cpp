@@ -6,17 +6,15 @@
 //
 //   bench_ensemble [repetitions] [cases]
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <thread>
 #include <vector>
 
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/ensemble/ensemble.hpp"
-#include "handwritten_dc_motor.hpp"
+#include "handwritten.hpp"
 #include "timing.hpp"
 
 namespace {
@@ -24,22 +22,6 @@ namespace {
 using bench::clock_type;
 using bench::median;
 using bench::seconds_since;
-
-// The hand-written program: every case a fresh CVODE run; overshoot = peak - 1.
-// With engine_kernels, CVODE's kernels are the engine's (see handwritten_dc_motor.hpp).
-std::vector<double> handwritten_ensemble(const std::vector<double>& kp, int threads,
-                                         bool engine_kernels = false) {
-  std::vector<double> overshoot(kp.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < kp.size();)
-      overshoot[i] = handwritten::run_dc_motor(0.5, 1e-3, kp[i], true, engine_kernels).peak - 1.0;
-  };
-  std::vector<std::thread> pool;
-  for (int w = 0; w < threads; ++w) pool.emplace_back(work);
-  for (auto& t : pool) t.join();
-  return overshoot;
-}
 
 }  // namespace
 
@@ -63,7 +45,7 @@ int main(int argc, char** argv) {
   spec.traces = {"motor.y"};
   for (int j = 0; j <= 500; ++j) spec.trace_times.push_back(1e-3 * j);
 
-  std::vector<double> t_ens1, t_ens2, t_hand1, t_hand2, t_hand_k;
+  std::vector<double> t_ens1, t_ens2, t_hand1, t_hand2;
   EnsembleResult r;
   std::vector<double> h;
   for (int k = 0; k < reps; ++k) {  // interleaved, so drifts of the machine hit all alike
@@ -76,14 +58,11 @@ int main(int argc, char** argv) {
     r = run_ensemble(f, cases, spec);
     t_ens2.push_back(seconds_since(t0));
     t0 = clock_type::now();
-    h = handwritten_ensemble(kp, 1);
+    h = handwritten::run_dc_motor_ensemble(kp, 1, true);
     t_hand1.push_back(seconds_since(t0));
     t0 = clock_type::now();
-    h = handwritten_ensemble(kp, 2);
+    h = handwritten::run_dc_motor_ensemble(kp, 2, true);
     t_hand2.push_back(seconds_since(t0));
-    t0 = clock_type::now();
-    handwritten_ensemble(kp, 1, true);
-    t_hand_k.push_back(seconds_since(t0));
   }
   double max_diff = 0;
   long steps = 0;
@@ -98,15 +77,15 @@ int main(int argc, char** argv) {
       "B3: %ld DC-motor PI runs, Kp ~ U[12, 22] (seed 1), 501 outputs, overshoot per case, "
       "median of %d\n",
       n, reps);
-  std::printf("  hand-written CVODE, serial   : %8.3f s\n", h1);
+  const bench::Reference deb =
+      bench::debian_reference(reps, "ensemble " + std::to_string(n) + " 1 1");
+  std::printf("  hand-written CVODE, serial   : %8.3f s  (on Debian's SUNDIALS %.3f s)\n", h1,
+              deb.seconds);
   std::printf("  hand-written CVODE, 2 threads: %8.3f s  (speed-up %.2f)\n", h2, h1 / h2);
   std::printf("  blocksim ensemble, serial    : %8.3f s  (%ld ok, %.0f steps per case)\n", e1,
               static_cast<long>(r.count(CaseStatus::Ok)), static_cast<double>(steps) / n);
   std::printf("  blocksim ensemble, 2 threads : %8.3f s  (speed-up %.2f)\n", e2, e1 / e2);
-  const double hk = median(t_hand_k);
-  std::printf("  hand-written CVODE, serial, the engine's SUNDIALS kernels: %8.3f s\n", hk);
   std::printf("  ratio ensemble / hand-written: serial %.3f, 2 threads %.3f\n", e1 / h1, e2 / h2);
-  std::printf("  ratio ensemble / hand-written with the engine's kernels, serial: %.3f\n", e1 / hk);
   std::printf("  max |overshoot difference| between the two: %.2e\n", max_diff);
   return 0;
 }

@@ -1,15 +1,13 @@
-#include "handwritten_dc_motor.hpp"
-
 #include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <stdexcept>
+#include <thread>
 
-#include "sundials_kernels.hpp"
+#include "handwritten.hpp"
 
 namespace handwritten {
 namespace {
@@ -31,8 +29,18 @@ int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
   return 0;
 }
 
-void check(int flag) {
-  if (flag < 0) throw std::runtime_error("CVODE failed");
+int jacobian(sunrealtype, N_Vector, N_Vector, SUNMatrix a, void* data, N_Vector, N_Vector,
+             N_Vector) {
+  const double kp = *static_cast<const double*>(data);
+  SM_ELEMENT_D(a, 0, 1) = 1.0;
+  SM_ELEMENT_D(a, 1, 1) = -b / J;
+  SM_ELEMENT_D(a, 1, 2) = K / J;
+  SM_ELEMENT_D(a, 2, 0) = -kp / L;
+  SM_ELEMENT_D(a, 2, 1) = -K / L;
+  SM_ELEMENT_D(a, 2, 2) = -R / L;
+  SM_ELEMENT_D(a, 2, 3) = ki / L;
+  SM_ELEMENT_D(a, 3, 0) = -1.0;
+  return 0;
 }
 
 int speed(sunrealtype, N_Vector y, sunrealtype* g, void*) {
@@ -42,14 +50,10 @@ int speed(sunrealtype, N_Vector y, sunrealtype* g, void*) {
 
 }  // namespace
 
-Output run_dc_motor(double t_end, double dt) { return run_dc_motor(t_end, dt, 17.0, false); }
-
-Output run_dc_motor(double t_end, double dt, double kp, bool find_peak, bool engine_kernels) {
+DcMotor run_dc_motor(double t_end, double dt, double kp, bool find_peak, bool exact_jacobian) {
   SUNContext ctx;
   check(SUNContext_Create(nullptr, &ctx));
-  N_Vector y = N_VNew_Serial(4, ctx);
-  N_VConst(0.0, y);
-  if (engine_kernels) blocksim::kernels::install(y);
+  N_Vector y = zeros(4, ctx);
   void* mem = CVodeCreate(CV_BDF, ctx);
   check(CVodeInit(mem, rhs, 0.0, y));
   check(CVodeSetUserData(mem, &kp));
@@ -61,11 +65,11 @@ Output run_dc_motor(double t_end, double dt, double kp, bool find_peak, bool eng
   check(CVodeSStolerances(mem, 1e-6, 1e-9));
   SUNMatrix a = SUNDenseMatrix(4, 4, ctx);
   SUNLinearSolver ls = SUNLinSol_Dense(y, a, ctx);
-  if (engine_kernels) blocksim::kernels::install_dense(a, ls);
   check(CVodeSetLinearSolver(mem, ls, a));
+  if (exact_jacobian) check(CVodeSetJacFn(mem, jacobian));
   check(CVodeSetMaxNumSteps(mem, 100000));
 
-  Output out;
+  DcMotor out;
   const long n = std::lround(t_end / dt);
   out.t.reserve(n + 1);
   out.angle.reserve(n + 1);
@@ -81,18 +85,23 @@ Output run_dc_motor(double t_end, double dt, double kp, bool find_peak, bool eng
     out.angle.push_back(N_VGetArrayPointer(y)[0]);
     out.peak = std::max(out.peak, out.angle.back());
   }
-  long nfe = 0, nfels = 0;
-  CVodeGetNumSteps(mem, &out.steps);
-  CVodeGetNumRhsEvals(mem, &nfe);
-  CVodeGetNumLinRhsEvals(mem, &nfels);
-  CVodeGetNumJacEvals(mem, &out.jac_evals);
-  out.rhs_evals = nfe + nfels;
-  CVodeFree(&mem);
-  SUNLinSolFree(ls);
-  SUNMatDestroy(a);
-  N_VDestroy(y);
-  SUNContext_Free(&ctx);
+  read_counts(mem, out);
+  release(mem, ls, a, y, ctx);
   return out;
+}
+
+std::vector<double> run_dc_motor_ensemble(const std::vector<double>& kp, int threads,
+                                          bool exact_jacobian) {
+  std::vector<double> overshoot(kp.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < kp.size();)
+      overshoot[i] = run_dc_motor(0.5, 1e-3, kp[i], true, exact_jacobian).peak - 1.0;
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < threads; ++w) pool.emplace_back(work);
+  for (auto& t : pool) t.join();
+  return overshoot;
 }
 
 }  // namespace handwritten

@@ -4,22 +4,15 @@
 // a band linear solver (upper 0, lower 1) and the exact Jacobian on the same equations
 // x_i' = x_{i-1} - x_i. Prints the time to load the chain's JSON and compile it, the run time,
 // steps, RHS and Jacobian evaluations and peak memory of each, the ratio, and the growth
-// exponent of the run time from N = 1000 to 10000. "hand+k" is the hand-written program with
-// the engine's SUNDIALS kernels (core/src/sundials_kernels.hpp; Debian's SUNDIALS is built
-// without optimisation), "ratio.k" the engine against it: the engine's own overhead.
+// exponent of the run time from N = 1000 to 10000. "debian" is the hand-written program on
+// Debian's libsundials (handwritten_debian).
 //
 //   bench_lag_chain [repetitions]
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_band.h>
-#include <sunmatrix/sunmatrix_band.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -27,13 +20,12 @@
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/simulator.hpp"
-#include "sundials_kernels.hpp"
+#include "handwritten.hpp"
 #include "timing.hpp"
 
 namespace {
 
 using bench::clock_type;
-double hand_base = 0;  // resident memory before a hand-written run
 using bench::median;
 using bench::seconds_since;
 
@@ -50,73 +42,6 @@ std::string chain_json(int n) {
   return s + "]}";
 }
 
-struct Hand {
-  double last = 0, peak_mib = 0;
-  long steps = 0, rhs = 0, jac = 0;
-};
-
-// df/dx: -1 on the diagonal, 1 below it.
-int jacobian(sunrealtype, N_Vector, N_Vector, SUNMatrix J, void* data, N_Vector, N_Vector,
-             N_Vector) {
-  const long n = *static_cast<const long*>(data);
-  for (long j = 0; j < n; ++j) {
-    sunrealtype* col = SUNBandMatrix_Column(J, j);
-    SM_COLUMN_ELEMENT_B(col, j, j) = -1.0;
-    if (j + 1 < n) SM_COLUMN_ELEMENT_B(col, j + 1, j) = 1.0;
-  }
-  return 0;
-}
-
-int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
-  const long n = *static_cast<const long*>(data);
-  const double* x = N_VGetArrayPointer(y);
-  double* dx = N_VGetArrayPointer(ydot);
-  dx[0] = 1.0 - x[0];
-  for (long i = 1; i < n; ++i) dx[i] = x[i - 1] - x[i];
-  return 0;
-}
-
-void check(int flag) {
-  if (flag < 0) throw std::runtime_error("CVODE failed");
-}
-
-Hand handwritten(long n, bool engine_kernels) {
-  SUNContext ctx;
-  check(SUNContext_Create(nullptr, &ctx));
-  N_Vector y = N_VNew_Serial(n, ctx);
-  N_VConst(0.0, y);
-  if (engine_kernels) blocksim::kernels::install(y);
-  void* mem = CVodeCreate(CV_BDF, ctx);
-  check(CVodeInit(mem, rhs, 0.0, y));
-  check(CVodeSetUserData(mem, &n));
-  check(CVodeSStolerances(mem, 1e-6, 1e-9));
-  SUNMatrix a = SUNBandMatrix(n, 0, 1, ctx);
-  SUNLinearSolver ls = SUNLinSol_Band(y, a, ctx);
-  if (engine_kernels) blocksim::kernels::install_band(a, ls);
-  check(CVodeSetLinearSolver(mem, ls, a));
-  check(CVodeSetJacFn(mem, jacobian));
-  check(CVodeSetMaxNumSteps(mem, 100000));
-  Hand h;
-  sunrealtype t = 0;
-  for (int k = 1; k <= 100; ++k) {
-    check(CVode(mem, 0.1 * k, y, &t, CV_NORMAL));
-    h.last = N_VGetArrayPointer(y)[n - 1];
-  }
-  long nfe = 0, nfels = 0;
-  CVodeGetNumSteps(mem, &h.steps);
-  CVodeGetNumRhsEvals(mem, &nfe);
-  CVodeGetNumLinRhsEvals(mem, &nfels);
-  CVodeGetNumJacEvals(mem, &h.jac);
-  h.rhs = nfe + nfels;
-  h.peak_mib = bench::peak_memory_mib() - hand_base;
-  CVodeFree(&mem);
-  SUNLinSolFree(ls);
-  SUNMatDestroy(a);
-  N_VDestroy(y);
-  SUNContext_Free(&ctx);
-  return h;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,16 +50,16 @@ int main(int argc, char** argv) {
       "chain of N lags 1/(s+1), step input, t = [0, 10] s, 101 outputs, rtol 1e-6, "
       "atol 1e-9, median of %d; hand-written: band LU with the exact Jacobian\n",
       reps);
-  std::printf("%6s %8s %8s %7s %9s %9s %6s %9s %7s %6s %4s %6s %6s %4s %7s %7s  %s\n", "N", "load",
-              "compile", "mod.MiB", "blocksim", "hand", "ratio", "hand+k", "ratio.k", "steps",
-              "jac", "rhs", "h.stp", "h.jac", "MiB", "h.MiB", "solver / jacobian");
+  std::printf("%6s %8s %8s %7s %9s %9s %6s %9s %6s %4s %6s %6s %4s %7s %7s  %s\n", "N", "load",
+              "compile", "mod.MiB", "blocksim", "hand", "ratio", "debian", "steps", "jac", "rhs",
+              "h.stp", "h.jac", "MiB", "h.MiB", "solver / jacobian");
   double t1000 = 0, t10000 = 0;
   for (int n : {10, 100, 1000, 10000}) {
     const std::string text = chain_json(n);
-    std::vector<double> tl, tc, te, th, thk;
+    std::vector<double> tl, tc, te, th;
     blocksim::Result r;
-    Hand h;
-    double peak = 0, model_mib = 0;
+    handwritten::Chain h;
+    double peak = 0, model_mib = 0, hand_mib = 0;
     blocksim::SimOptions o;
     o.t_end = 10;
     o.max_step = 0;  // unlimited, as in the hand-written program
@@ -157,24 +82,21 @@ int main(int argc, char** argv) {
       r = blocksim::simulate(m, o);
       te.push_back(seconds_since(t0));
       peak = bench::peak_memory_mib() - base;
-      hand_base = bench::reset_peak_memory();
+      const double hand_base = bench::reset_peak_memory();
       t0 = clock_type::now();
-      h = handwritten(n, false);
+      h = handwritten::run_lag_chain(n);
       th.push_back(seconds_since(t0));
-      t0 = clock_type::now();
-      const Hand hk = handwritten(n, true);
-      thk.push_back(seconds_since(t0));
-      if (hk.last != h.last || hk.steps != h.steps)
-        std::printf("  (the engine's kernels changed the hand-written result)\n");
+      hand_mib = bench::peak_memory_mib() - hand_base;
     }
-    const double e = median(te), hw = median(th), hwk = median(thk);
+    const double e = median(te), hw = median(th);
+    const bench::Reference deb = bench::debian_reference(reps, "lag_chain " + std::to_string(n));
     if (n == 1000) t1000 = e;
     if (n == 10000) t10000 = e;
     std::printf(
-        "%6d %7.4fs %7.4fs %7.1f %8.4fs %8.4fs %6.3f %8.4fs %7.3f %6ld %4ld %6ld %6ld %4ld %7.1f "
-        "%7.1f  %s / %s\n",
-        n, median(tl), median(tc), model_mib, e, hw, e / hw, hwk, e / hwk, r.stats.steps,
-        r.stats.jac_evals, r.stats.rhs_evals, h.steps, h.jac, peak, h.peak_mib,
+        "%6d %7.4fs %7.4fs %7.1f %8.4fs %8.4fs %6.3f %8.4fs %6ld %4ld %6ld %6ld %4ld %7.1f %7.1f  "
+        "%s / %s\n",
+        n, median(tl), median(tc), model_mib, e, hw, e / hw, deb.seconds, r.stats.steps,
+        r.stats.jac_evals, r.stats.rhs_evals, h.steps, h.jac_evals, peak, hand_mib,
         r.linear_solver.c_str(), r.jacobian.c_str());
     const double diff = std::fabs(r.column(o.log[0]).back() - h.last);
     if (diff > 1e-5) std::printf("  (last output differs by %.2e)\n", diff);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -38,6 +39,28 @@ inline double peak_memory_mib() { return status_mib("VmHWM:"); }
 inline double reset_peak_memory() {
   std::ofstream("/proc/self/clear_refs") << "5";
   return current_memory_mib();
+}
+
+// The same hand-written program linked to Debian's libsundials (handwritten_debian, built when
+// the system has libsundials-dev): its median time over `reps` runs, NaN where it is missing.
+struct Reference {
+  double seconds = std::nan("");
+  long steps = 0;
+};
+inline Reference debian_reference(int reps, const std::string& args) {
+  Reference r;
+#ifdef HANDWRITTEN_DEBIAN
+  const std::string command =
+      std::string(HANDWRITTEN_DEBIAN) + " " + std::to_string(reps) + " " + args;
+  if (FILE* p = popen(command.c_str(), "r")) {
+    if (std::fscanf(p, "%lf %ld", &r.seconds, &r.steps) != 2) r.seconds = std::nan("");
+    if (pclose(p) != 0) r.seconds = std::nan("");
+  }
+#else
+  (void)reps;
+  (void)args;
+#endif
+  return r;
 }
 
 }  // namespace bench

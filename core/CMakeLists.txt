@@ -11,7 +11,6 @@ add_library(blocksim SHARED
   src/subsystem.cpp
   src/model.cpp
   src/cvode_integrator.cpp
-  src/sundials_kernels.cpp
   src/simulator.cpp
   src/run_state.cpp
   src/linearize.cpp
@@ -52,8 +51,6 @@ target_link_libraries(blocksim
           SUNDIALS::sunmatrixband SUNDIALS::sunlinsolband
           SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu
           muparser::muparser ${CMAKE_DL_LIBS} blocksim_warnings)
-# A fused multiply-add would round once where SUNDIALS' own kernels round twice.
-set_source_files_properties(src/sundials_kernels.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 set_target_properties(blocksim PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 # The bundled SUNDIALS is linked in statically and kept private: its symbols are not exported,
 # so a process that also loads another SUNDIALS (a system one, another package's) keeps both

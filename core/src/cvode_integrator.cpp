@@ -16,7 +16,6 @@
 #include <sstream>
 
 #include "blocksim/errors.hpp"
-#include "sundials_kernels.hpp"
 
 namespace blocksim {
 
@@ -120,7 +119,10 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, int n, double t0, const doub
   sunctx_ = make_context();
   y_ = N_VNew_Serial(n, BS_CTX);
   if (!y_) throw SolverError("N_VNew_Serial failed", "", t0);
-  kernels::install(BS_Y);  // before CVodeInit, whose work vectors are clones of y
+  // CVODE's combinations of several vectors in one pass each (before CVodeInit: its work
+  // vectors are clones of y and inherit the setting); the same sums in the same order as the
+  // one-operation-at-a-time fallback, so the same bits.
+  check(N_VEnableFusedOps_Serial(BS_Y, SUNTRUE), "N_VEnableFusedOps_Serial");
   std::copy(x0, x0 + n, N_VGetArrayPointer(BS_Y));
   mem_ = CVodeCreate(s.bdf ? CV_BDF : CV_ADAMS, BS_CTX);
   if (!mem_) throw SolverError("CVodeCreate failed", "", t0);
@@ -139,7 +141,6 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, int n, double t0, const doub
     case MatrixKind::Band:
       a_ = SUNBandMatrix(n, s.band_upper, s.band_lower, BS_CTX);
       ls_ = SUNLinSol_Band(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
-      if (ls_) kernels::install_band(static_cast<SUNMatrix>(a_), static_cast<SUNLinearSolver>(ls_));
       break;
     case MatrixKind::Sparse:
       a_ = SUNSparseMatrix(n, n, std::max(1, pattern_.nnz()), CSC_MAT, BS_CTX);
@@ -148,8 +149,6 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, int n, double t0, const doub
     case MatrixKind::Dense:
       a_ = SUNDenseMatrix(n, n, BS_CTX);
       ls_ = SUNLinSol_Dense(BS_Y, static_cast<SUNMatrix>(a_), BS_CTX);
-      if (ls_)
-        kernels::install_dense(static_cast<SUNMatrix>(a_), static_cast<SUNLinearSolver>(ls_));
       break;
   }
   if (!a_ || !ls_) throw SolverError("creating the linear solver failed", "", t0);
@@ -161,7 +160,6 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, int n, double t0, const doub
   // Per call in normal mode; the run's total is counted by the simulator.
   check(CVodeSetMaxNumSteps(mem_, 500), "CVodeSetMaxNumSteps");
   dky_ = N_VMake_Serial(n, N_VGetArrayPointer(BS_Y), BS_CTX);
-  if (dky_) kernels::install(static_cast<N_Vector>(dky_));
   if (!s.root_directions.empty()) {
     const int nr = static_cast<int>(s.root_directions.size());
     check(CVodeRootInit(mem_, nr, &CvodeCallbacks::roots), "CVodeRootInit");
