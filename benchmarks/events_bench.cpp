@@ -7,7 +7,8 @@
 // step and every root-finding iteration: that part is O(N) per event for any program).
 // Against a hand-written C++ program calling CVODE with the same 2M root functions, the same
 // mode flips and a CVodeReInit at each event, band LU (diagonal) with the exact Jacobian.
-// Prints time, events, steps and root-function evaluations of both, their ratio, and the growth
+// Prints time, events, steps and root-function evaluations of both, their ratio, the
+// hand-written program's time on Debian's libsundials (up to N = 1,000), and the growth
 // exponent of each from N = 1,000 to 10,000.
 //
 //   bench_events [repetitions]
@@ -83,9 +84,10 @@ int main(int argc, char** argv) {
       th.push_back(seconds_since(t0));
     }
     const double e = median(te), hw = median(th);
-    const bench::Reference deb =
-        bench::debian_reference(r, "relays " + std::to_string(loops) + " " + std::to_string(kEnd) +
-                                       " " + std::to_string(kLevel));
+    // On Debian's library N = 10,000 takes about 40 s: shown up to 1,000.
+    const std::string args = "relays " + std::to_string(loops) + " " + std::to_string(kEnd) + " " +
+                             std::to_string(kLevel);
+    const bench::Reference deb = n > 1000 ? bench::Reference{} : bench::debian_reference(r, args);
     std::printf("%7d %8.4fs %8.4fs %7.3f %8.4fs %8ld %8ld %9ld %9ld %7ld %11.2e\n", n, e, hw,
                 e / hw, deb.seconds, res.stats.zero_crossings, h.events, res.stats.steps, h.steps,
                 h.root_evals, std::fabs(res.column("lag0.y").back() - h.x_end));

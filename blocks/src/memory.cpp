@@ -45,7 +45,7 @@ Memory::Memory(const Params& p) : initial_(p.initial), width_(p.width) {
   declare_no_time_events();
   add_input("u", width_);  // checks the width
   add_output("y", width_, Feedthrough::none());
-  request_step_hook();
+  request_step_hook(/*reads_outputs=*/false);
   provide_partials();  // y is held between accepted points: no continuous dependence
 }
 

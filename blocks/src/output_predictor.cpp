@@ -49,7 +49,7 @@ OutputPredictor::OutputPredictor(const Params& p) : p_(p) {
   add_output("yd_pred", 1, Feedthrough::inputs({kYDot}));
   add_states({0.0, 0.0});
   if (p.delay > 0) {
-    request_step_hook();
+    request_step_hook(/*reads_outputs=*/false);
     limit_step(p.delay);
   }
   declare_partial(Of::output(0), Wrt::input(kY));

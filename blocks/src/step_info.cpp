@@ -139,7 +139,7 @@ StepInfo::StepInfo(const Params& p) : p_(p) {
   add_zero_crossing("band_2");
   add_zero_crossing("band_5");
   add_zero_crossing("extremum");
-  request_step_hook();
+  request_step_hook(/*reads_outputs=*/false);
   declare_observer();  // its events record what it saw; the solver goes on after them
 }
 

@@ -96,7 +96,7 @@ ToFile::ToFile(const Params& p) : file_(p.file), width_(p.width) {
   declare_file_written(file_, "file");
   declare_no_time_events();
   declare_observer();
-  request_step_hook();
+  request_step_hook(/*reads_outputs=*/false);
   add_input("u", width_);
   provide_partials();  // no outputs: nothing depends on it
 }

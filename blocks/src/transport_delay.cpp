@@ -24,7 +24,7 @@ TransportDelay::TransportDelay(const Params& p) : p_(p), cubic_(p.interpolation 
   add_input("u", p.width);
   add_output("y", p.width, p.delay > 0 ? Feedthrough::none() : Feedthrough::all());
   if (p.delay > 0) {
-    request_step_hook();
+    request_step_hook(/*reads_outputs=*/false);
     limit_step(p.delay);
   }
   // delay = 0: y = u; otherwise y reads only the recorded history (no current input or state).

@@ -32,7 +32,7 @@ VariableTransportDelay::VariableTransportDelay(const Params& p)
   add_input("d");
   add_output("y", p.width, Feedthrough::inputs({1}));
   add_zero_crossing("release", Crossing::Rising);
-  request_step_hook();
+  request_step_hook(/*reads_outputs=*/false);
   limit_step(p.max_delay);
   for (int k = 0; k < p.width; ++k) declare_partial(Of::output(0, k), Wrt::input(1));
   provide_partials();

@@ -50,9 +50,17 @@ ModelEval::ModelEval(const Model& m) : model_(m) {
 }
 
 void ModelEval::select_accepted(const std::vector<int>& logged_offsets) {
+  // Step hooks may read their block's own outputs too (context.hpp), unless it says not.
+  std::vector<int> outputs = logged_offsets;
+  for (int b : model_.hook_blocks())
+    if (model_.blocks()[b].block->step_hook_reads_outputs())
+      for (int offset : model_.blocks()[b].slots.output_offsets) outputs.push_back(offset);
   const auto need = needed_outputs(
-      model_, [](const Block& b) { return b.has_time_events() || !b.sample_times().empty(); },
-      logged_offsets);
+      model_,
+      [](const Block& b) {
+        return b.has_time_events() || !b.sample_times().empty() || b.wants_step_hook();
+      },
+      outputs);
   accept_eval_.clear();
   for (std::size_t k = 0; k < eval_.size(); ++k)
     if (need[k]) accept_eval_.push_back(eval_[k]);

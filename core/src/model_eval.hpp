@@ -41,10 +41,11 @@ class ModelEval {
     outputs_not_finite(strict, eval_);
     return false;
   }
-  // At accepted points between events (the run loop in CVODE's normal mode): only the outputs
-  // the logged signals need, and those blocks with time events or sample times read (their
-  // next event is asked there), once select_accepted() has chosen them; otherwise every output.
-  // Events, step hooks and every-step logging evaluate every output (eval_outputs).
+  // At accepted points between events and at output times inside a step: only the outputs the
+  // logged signals need, those blocks with time events or sample times read (their next event
+  // is asked there) and those step hooks read (their block's inputs and outputs), once
+  // select_accepted() has chosen them; otherwise every output. Events and every-step logging
+  // evaluate every output (eval_outputs).
   void eval_accepted_outputs() {
     if (!accepted_selected_) {
       eval_outputs(true);

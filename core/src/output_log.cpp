@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <unordered_set>
 
 #include "blocksim/errors.hpp"
 #include "suggest.hpp"
@@ -11,7 +12,11 @@ namespace blocksim::sim {
 
 OutputLog::OutputLog(ModelEval& ev, const SimOptions& opt, Result& result)
     : ev_(ev), opt_(opt), result_(result) {
-  select();
+  if (opt_.log.empty())
+    for (const auto& s : ev_.model().signals()) add(s);
+  else
+    for (const SignalInfo* s : resolve(opt_.log)) add(*s);
+  finals_ = resolve(opt_.log_final);
   setup_grid();
   if (!opt_.log.empty()) {  // a selection: accepted points need only its signals' outputs
     std::vector<int> offsets;
@@ -20,35 +25,35 @@ OutputLog::OutputLog(ModelEval& ev, const SimOptions& opt, Result& result)
   }
 }
 
-void OutputLog::select() {
+std::vector<const SignalInfo*> OutputLog::resolve(const std::vector<std::string>& names) const {
   const Model& model = ev_.model();
   const auto& sigs = model.signals();
-  if (opt_.log.empty()) {
-    for (const auto& s : sigs) add(s);
-    return;
-  }
-  for (const auto& name : opt_.log) {
+  std::vector<const SignalInfo*> out;
+  std::unordered_set<const SignalInfo*> taken;  // a signal, or an alias of one
+  auto take = [&](const SignalInfo& s) {
+    if (taken.insert(&s).second) out.push_back(&s);
+  };
+  for (const auto& name : names) {
     if (const SignalInfo* s = model.find_signal(name)) {
-      add(*s);
+      take(*s);
       continue;
     }
     const int b = model.find_block(name);
     if (b >= 0) {
       for (const auto& s : sigs)
-        if (s.block == b) add(s);
+        if (s.block == b) take(s);
       continue;
     }
-    std::vector<std::string> names;
-    for (std::size_t i = 0; i < sigs.size() && i < 5000; ++i) names.push_back(sigs[i].name);
+    std::vector<std::string> known;
+    for (std::size_t i = 0; i < sigs.size() && i < 5000; ++i) known.push_back(sigs[i].name);
     const std::string shown = name.size() <= 200 ? name : name.substr(0, 197) + "...";
     throw DiagramError("cannot log \"" + shown + "\": no such signal",
-                       suggestion_hint(name, names));
+                       suggestion_hint(name, known));
   }
+  return out;
 }
 
 void OutputLog::add(const SignalInfo& s) {
-  for (const auto& existing : result_.series)
-    if (existing.name == s.name) return;
   logged_.push_back({s.offset, s.width});
   result_.series.push_back({s.name, s.width, {}});
 }
@@ -94,7 +99,7 @@ void OutputLog::log_inside_step(const CvodeIntegrator& integ, double t_new) {
     const double tq = grid_[next_++];
     integ.interpolate(tq, ev_.tmp.data());
     ev_.set_frame(tq, ev_.tmp.data());
-    ev_.eval_outputs(true);
+    ev_.eval_accepted_outputs();  // what the log reads (with a selection)
     record(tq);
   }
 }
@@ -117,6 +122,17 @@ void OutputLog::salvage(const CvodeIntegrator& integ, double t) {
     }
   }
   ev_.nonfinite = cause;
+}
+
+void OutputLog::record_final(double t) {
+  if (finals_.empty()) return;
+  ev_.eval_outputs(true);
+  result_.final_time = t;
+  result_.final_values.clear();
+  for (const SignalInfo* s : finals_) {
+    const double* v = ev_.signals.data() + s->offset;
+    result_.final_values.push_back({s->name, s->width, std::vector<double>(v, v + s->width)});
+  }
 }
 
 void OutputLog::log_now(double t) {

@@ -33,20 +33,26 @@ class OutputLog {
   // After a failed call at t: logs what the dense output of the last good internal step still
   // holds. Leaves the noted non-finite cause as it was.
   void salvage(const CvodeIntegrator& integ, double t);
+  // SimOptions::log_final's signals at the current point (outputs evaluated), into
+  // Result::final_values.
+  void record_final(double t);
 
  private:
   struct Logged {
     int offset;
     int width;
   };
-  void select();
-  void add(const SignalInfo& s);
+  // The signals `names` select (a block: all its outputs), each once; throws DiagramError for
+  // a name that is neither signal nor block.
+  std::vector<const SignalInfo*> resolve(const std::vector<std::string>& names) const;
+  void add(const SignalInfo& s);  // each signal once (resolve's, or every signal of the model)
   void setup_grid();
 
   ModelEval& ev_;
   const SimOptions& opt_;
   Result& result_;
   std::vector<Logged> logged_;
+  std::vector<const SignalInfo*> finals_;
   std::vector<double> grid_;
   std::size_t next_ = 0;
   bool every_step_ = false;

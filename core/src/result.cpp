@@ -17,19 +17,38 @@ bool Result::has(const std::string& name) const {
   return false;
 }
 
-const Series& Result::get(const std::string& name) const {
-  for (const auto& s : series)
+namespace {
+
+const Series& find_series(const std::vector<Series>& list, const std::string& name,
+                          const char* how) {
+  for (const auto& s : list)
     if (s.name == name) return s;
   std::vector<std::string> names;
-  for (const auto& s : series) names.push_back(s.name);
-  throw DiagramError("signal \"" + name + "\" was not logged", suggestion_hint(name, names));
+  for (const auto& s : list) names.push_back(s.name);
+  throw DiagramError("signal \"" + name + "\" was not " + how, suggestion_hint(name, names));
+}
+
+void check_element(const Series& s, int k) {
+  if (k < 0 || k >= s.width)
+    throw DiagramError("signal \"" + s.name + "\" has width " + std::to_string(s.width) +
+                       ", no element " + std::to_string(k));
+}
+
+}  // namespace
+
+const Series& Result::get(const std::string& name) const {
+  return find_series(series, name, "logged");
+}
+
+double Result::final_value(const std::string& name, int k) const {
+  const Series& s = find_series(final_values, name, "recorded at the end (log_final)");
+  check_element(s, k);
+  return s.data[static_cast<std::size_t>(k)];
 }
 
 std::vector<double> Result::column(const std::string& name, int k) const {
   const Series& s = get(name);
-  if (k < 0 || k >= s.width)
-    throw DiagramError("signal \"" + name + "\" has width " + std::to_string(s.width) +
-                       ", no element " + std::to_string(k));
+  check_element(s, k);
   std::vector<double> out(t.size());
   for (std::size_t i = 0; i < t.size(); ++i) out[i] = s.data[i * s.width + k];
   return out;

@@ -115,6 +115,12 @@ class Run final : public OdeSystem {
   }
 
  private:
+  // SimOptions::log_final's signals at the last accepted point (an interruption from inside
+  // the right-hand side leaves the frame at a trial point).
+  void record_final() {
+    ev_.set_frame(t_, ev_.x.data());
+    log_.record_final(t_);
+  }
   void run_step_hooks() {
     const Model& m = ev_.model();
     for (int b : m.hook_blocks())

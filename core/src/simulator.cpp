@@ -154,10 +154,10 @@ void Run::loop() {
     ev_.set_frame(t_new, ev_.x.data());
     const bool root = outcome == CvodeIntegrator::Outcome::Root;
     const bool stop = outcome == CvodeIntegrator::Outcome::StopTime;  // also at t_end
-    // Between events in normal mode only what the log and the next event time read; at events
-    // and steps with hooks everything. Normal mode has no hooks, so `due` holds after them too.
+    // Between events only what the log, the next event time and the step hooks read; at events
+    // everything. Hooks may move the next event: asked again after them.
     bool due = root || stop;
-    if (one_step || due) {
+    if (due) {
       ev_.eval_outputs(true);
     } else {
       ev_.eval_accepted_outputs();
@@ -165,7 +165,10 @@ void Run::loop() {
       if (due) ev_.eval_outputs(true);
     }
     run_step_hooks();
-    if (one_step && !due) due = instant_.due_now(t_new);  // hooks may move the next event
+    if (one_step && !due && instant_.due_now(t_new)) {
+      due = true;
+      ev_.eval_outputs(true);
+    }
 
     // An event instant: see the order of operations in blocksim/simulator.hpp.
     ev_.changed = false;
@@ -208,8 +211,14 @@ Result Run::run() {
   load_initial_state();  // bad snapshots and x0 are input errors, not failed runs
   try {
     loop();
+    record_final();
     ev_.finish_works();
   } catch (Interrupted& e) {  // stopped between steps: a consistent state to continue from
+    try {
+      record_final();
+    } catch (const Error&) {  // not finite there: the interruption is the run's message
+      result_.final_values.clear();
+    }
     result_.final_state = std::make_shared<Snapshot>(capture());
     fail(e);
     throw;

@@ -29,7 +29,7 @@ class StepSampler : public Block {
   };
   explicit StepSampler(std::shared_ptr<Samples> out) : out_(std::move(out)) {
     add_input("u");
-    request_step_hook();
+    request_step_hook(/*reads_outputs=*/false);
   }
   void calc_output(const Context&, int, double*) const override {}
   void on_step_accepted(const Context& ctx, Work&) const override {
@@ -195,12 +195,12 @@ std::vector<StepMetrics> StepProbe::measure(const Model& base, const SimOptions&
   std::shared_ptr<const Model> own = samplers.empty() ? nullptr : base.with_blocks(samplers);
   const Model& model = own ? *own : base;
 
+  // StepInfo's outputs are what it measured up to the end: only their final values are read.
   SimOptions o = options;
-  if (!o.log.empty())
-    for (const auto& p : probes_) {
-      o.log.push_back(p.signal);
-      o.log.push_back(p.info);
-    }
+  for (const auto& p : probes_) {
+    if (!o.log.empty()) o.log.push_back(p.signal);
+    o.log_final.push_back(p.info);
+  }
   // Both runs use the same model and StepInfo's step hook puts CVODE in one-step mode, where
   // the output grid does not change the steps: the second run retraces the first exactly.
   Result r = simulate(model, o);
@@ -218,7 +218,7 @@ std::vector<StepMetrics> StepProbe::measure(const Model& base, const SimOptions&
   double t_last = -kInfinity;
   for (std::size_t k = 0; k < probes_.size(); ++k) {
     const std::string& name = probes_[k].info;
-    auto last = [&](const char* port) { return r.column(name + "." + port).back(); };
+    auto last = [&](const char* port) { return r.final_value(name + "." + port); };
     StepMetrics& m = out[k];
     m.runs = 1;
     m.overshoot = last("overshoot");
@@ -234,7 +234,7 @@ std::vector<StepMetrics> StepProbe::measure(const Model& base, const SimOptions&
     m.final_value = spec.final_value;
     m.initial_value = spec.initial_value;
     m.t_step = spec.t_step;
-    m.t_end = r.t.back();
+    m.t_end = r.final_time;
     // Without a derivative: the sampled extremes inside the run, refined on the dense output.
     if (!samples[k]) continue;
     peaks[k] = bracket_extreme(*samples[k], s, spec.t_step);

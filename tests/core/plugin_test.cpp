@@ -59,7 +59,7 @@ TEST(Plugin, MissingEntryPoint) {
 
 TEST(Plugin, AbiMismatch) {
   EXPECT_THROW_MSG(load_plugin(TEST_ABI_PLUGIN), Error, "built for blocksim plugin ABI 999",
-                   "this blocksim has ABI 3", "rebuild the plugin");
+                   "this blocksim has ABI 4", "rebuild the plugin");
 }
 
 TEST(Plugin, TypeNameClash) {

@@ -104,6 +104,9 @@ class Block {
   const std::vector<ZeroCrossing>& zero_crossings() const { return zero_crossings_; }
   const std::vector<SampleTime>& sample_times() const { return sample_times_; }
   bool wants_step_hook() const { return step_hook_; }
+  // Whether that hook reads the block's own outputs (Context::output): if not, accepted steps
+  // between events need not compute them.
+  bool step_hook_reads_outputs() const { return hook_reads_outputs_; }
   // An observer's events change only its own discrete states and Work (it has no continuous
   // states): when its outputs feed no block with continuous states or zero crossings, the
   // solver goes on after them without a restart (Model::quiet_events).
@@ -193,7 +196,12 @@ class Block {
   int add_discrete_states(const std::vector<double>& initial);
   int add_zero_crossing(std::string name, Crossing direction = Crossing::Either);
   int add_sample_time(double period, double offset = 0.0);
-  void request_step_hook() { step_hook_ = true; }
+  // on_step_accepted() runs after every accepted step; reads_outputs = false promises that it
+  // reads only the block's inputs (and its states and Work), not its own outputs.
+  void request_step_hook(bool reads_outputs = true) {
+    step_hook_ = true;
+    hook_reads_outputs_ = reads_outputs;
+  }
   void limit_step(double h) { max_step_ = h; }
   void declare_observer() { observer_ = true; }
   // This block's next_time_event() is always kInfinity (it does not override it).
@@ -226,6 +234,7 @@ class Block {
   std::vector<ZeroCrossing> zero_crossings_;
   std::vector<SampleTime> sample_times_;
   bool step_hook_ = false;
+  bool hook_reads_outputs_ = true;
   bool observer_ = false;
   bool time_events_ = true;
   double max_step_ = kInfinity;

@@ -21,7 +21,8 @@
 // 2: Block gained the partials' declarations, linear(), the time-event flag and the element
 // count after 1 (which nothing bumped then: a plugin built against 1 would have been accepted).
 // 3: ParamCheck::automatic, Block's declared files, Work::finish(), Frame::options.
-#define BLOCKSIM_PLUGIN_ABI 3
+// 4: Block's step-hook flag for its own outputs (request_step_hook(reads_outputs)).
+#define BLOCKSIM_PLUGIN_ABI 4
 
 #define BLOCKSIM_PLUGIN_EXPORT extern "C" __attribute__((visibility("default")))
 

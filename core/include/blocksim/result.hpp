@@ -58,6 +58,10 @@ class Result {
   std::vector<double> t;
   std::vector<Series> series;
   std::vector<EventRecord> events;
+  // SimOptions::log_final's signals where the run ended (one row each, at final_time); empty
+  // for a failed run.
+  std::vector<Series> final_values;
+  double final_time = 0;
   SolverStats stats;
   bool ok = true;
   std::string error;  // the message when !ok; the data is what was logged before the failure
@@ -71,6 +75,8 @@ class Result {
   const Series& get(const std::string& name) const;  // throws DiagramError with a hint
   // Element k of a signal over time.
   std::vector<double> column(const std::string& name, int k = 0) const;
+  // Element k of a signal of final_values; throws DiagramError when it is not there.
+  double final_value(const std::string& name, int k = 0) const;
   // Linear interpolation of element k at time tq (clamped to the logged range).
   double at(const std::string& name, double tq, int k = 0) const;
 

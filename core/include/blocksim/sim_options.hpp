@@ -74,6 +74,11 @@ struct SimOptions {
   // The run's number, "{run}" in the names of files it writes: the case's index in an
   // ensemble, 0 for a single run.
   long run_index = 0;
+  // Signals ("block.port", or "block" for all its outputs) recorded once, where the run ends
+  // (t_end, or the last accepted point of an interrupted run), into Result::final_values: for
+  // measurements whose last value is all that counts (StepInfo's metrics), without evaluating
+  // and logging them at every output time.
+  std::vector<std::string> log_final;
   // Polled on the thread that runs simulate() about every millisecond of wall time, also from
   // inside long solver calls (from the right-hand side); returning true stops the run, which
   // then throws Interrupted with the partial result. Keep it cheap (e.g. read an atomic flag).
