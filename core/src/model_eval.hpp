@@ -112,7 +112,9 @@ class ModelEval {
     return EventContext(&frame, &model_.blocks()[b].slots, &changed);
   }
   const Context& context(int b) const { return contexts_[b]; }
-  Work& work(int b) const { return *work_[b]; }
+  // Block b's Work; for a block that keeps none (make_work() gives nullptr) an empty one, so
+  // that its step hook still gets a Work to ignore.
+  Work& work(int b) const { return work_[b] ? *work_[b] : no_work_; }
   Work* work_or_null(int b) const { return work_[b]; }
   // Work::finish() of every block, in the model's order; the first error names its block (the
   // others still finish).
@@ -299,6 +301,7 @@ class ModelEval {
 
   const Model& model_;
   std::vector<std::unique_ptr<Work>> owned_work_;
+  mutable Work no_work_;  // has no fields: nothing a hook can change
   std::vector<Work*> work_;
   std::vector<Context> contexts_;
   std::vector<EvalStep> eval_, rhs_eval_, root_eval_;  // all, for the RHS, for the roots
