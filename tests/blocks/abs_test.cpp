@@ -16,15 +16,6 @@ namespace {
 
 const double kPi = std::acos(-1.0);
 
-SimOptions tight(double t_end, double output_step) {
-  SimOptions opt;
-  opt.t_end = t_end;
-  opt.output_step = output_step;
-  opt.rtol = 1e-10;
-  opt.atol = 1e-12;
-  return opt;
-}
-
 }  // namespace
 
 TEST(Abs, SineIsFoldedWithCrossingsAtMultiplesOfPi) {
@@ -33,7 +24,7 @@ TEST(Abs, SineIsFoldedWithCrossingsAtMultiplesOfPi) {
   d.add("Sine", "u", {{"amplitude", 2.0}, {"phase", 1.0}});
   d.add("Abs", "a");
   d.connect("u.y", "a.u");
-  const Result r = simulate(d, tight(7.0, 0.01));
+  const Result r = simulate(d, tight_options(7.0, 0.01));
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_NEAR(r.events[0].t, kPi - 1.0, 1e-8);
   EXPECT_EQ(r.events[0].what, "zero crossing \"zero\" (falling)");
@@ -51,7 +42,7 @@ TEST(Abs, IntegralOverTwoHalfWaves) {
   d.add("Integrator", "i");
   d.connect("u.y", "a.u");
   d.connect("a.y", "i.u");
-  const Result r = simulate(d, tight(2 * kPi, 0.0));
+  const Result r = simulate(d, tight_options(2 * kPi, 0.0));
   EXPECT_NEAR(r.column("i.y").back(), 4.0, 1e-7);  // solver error ~1e-8 at rtol = 1e-10
 }
 
@@ -64,7 +55,7 @@ TEST(Abs, StartingAtZeroEitherWay) {
   d.add("Abs", "b");
   d.connect("up.y", "a.u");
   d.connect("down.y", "b.u");
-  const Result r = simulate(d, tight(3.0, 0.01));
+  const Result r = simulate(d, tight_options(3.0, 0.01));
   const auto ya = r.column("a.y"), yb = r.column("b.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     EXPECT_NEAR(ya[i], std::fabs(std::sin(r.t[i])), 1e-15) << "t = " << r.t[i];

@@ -47,7 +47,7 @@ TEST(Backlash, VectorElementsHaveTheirOwnPlay) {
   d.add("Constant", "c", {{"value", {1.0, -3.0}}});
   d.add("Backlash", "b", {{"deadband", 2.0}, {"sample_time", 0.5}, {"width", 2}});
   d.connect("c.y", "b.u");
-  SimOptions o = tight(1.0, 0);
+  SimOptions o = tight_options(1.0, 0);
   o.output_times = {0.25, 0.75};
   const Result r = simulate(d, o);  // 1 is inside the play around 0; -3 pushes y to -2
   EXPECT_EQ(r.get("b.y").data, (std::vector<double>{0.0, -2.0, 0.0, -2.0}));

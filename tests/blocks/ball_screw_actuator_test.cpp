@@ -30,15 +30,6 @@ Motion constant_torque(double T, double t, double x0 = 0, double w0 = 0) {
   return {x0 + kKm * (w_inf * t + (w0 - w_inf) * kTm * (1 - decay)), w_inf + (w0 - w_inf) * decay};
 }
 
-SimOptions tight(double t_end, double dt) {
-  SimOptions o;
-  o.t_end = t_end;
-  o.output_step = dt;
-  o.rtol = 1e-12;
-  o.atol = 1e-14;
-  return o;
-}
-
 // Checks position/velocity against `exact` with |error| <= 1e-8 max(1, |value|).
 template <class F>
 void expect_motion(const Result& r, F exact) {
@@ -72,7 +63,7 @@ TEST(BallScrewActuator, VoltageStepMatchesTheTransferFunction) {
   d.add("Constant", "v", {{"value", {1.5}}});
   d.add("BallScrewActuator", "act");
   d.connect("v.y", "act.V");
-  const Result r = simulate(d, tight(0.1, 1e-3));
+  const Result r = simulate(d, tight_options(0.1, 1e-3, 1e-12, 1e-14));
   const double T = kKa * kKi * 1.5;
   expect_motion(r, [&](double t) { return constant_torque(T, t); });
   for (double q : r.column("act.torque")) EXPECT_EQ(q, T);
@@ -86,7 +77,8 @@ TEST(BallScrewActuator, LoadTorqueIsSubtractedAtTheShaft) {
   d.add("BallScrewActuator", "act");
   d.connect("v.y", "act.V");
   d.connect("load.y", "act.load");
-  const Result r = simulate(d, tight(0.5, 1e-3));  // 51 time constants: at the final speed
+  const Result r =
+      simulate(d, tight_options(0.5, 1e-3, 1e-12, 1e-14));  // 51 time constants: at the final speed
   expect_motion(r, [&](double t) { return constant_torque(0.4 * kKa * kKi, t); });
   EXPECT_NEAR(r.column("act.velocity").back(), kKm * 0.4 * kKa * kKi / kBm, 1e-8);
 }
@@ -97,7 +89,7 @@ TEST(BallScrewActuator, InitialConditionsDecay) {
   d.add("Constant", "v", {{"value", {0.0}}});
   d.add("BallScrewActuator", "act", {{"x0", 0.2}, {"w0", 5.0}});
   d.connect("v.y", "act.V");
-  const Result r = simulate(d, tight(0.1, 1e-3));
+  const Result r = simulate(d, tight_options(0.1, 1e-3, 1e-12, 1e-14));
   expect_motion(r, [&](double t) { return constant_torque(0.0, t, 0.2, 5.0); });
 }
 
@@ -108,7 +100,7 @@ TEST(BallScrewActuator, VoltageStepPastTheLimitIsSaturatedAtOnce) {
   d.add("Step", "v", {{"time", 0.02}, {"final", -3.0}});
   d.add("BallScrewActuator", "act", {{"v_max", 1.0}});
   d.connect("v.y", "act.V");
-  const Result r = simulate(d, tight(0.1, 1e-3));
+  const Result r = simulate(d, tight_options(0.1, 1e-3, 1e-12, 1e-14));
   const double T = -kKa * kKi;
   expect_motion(r, [&](double t) {
     return t < 0.02 ? Motion{0, 0} : constant_torque(T, t - 0.02);
@@ -128,7 +120,7 @@ TEST(BallScrewActuator, RampVoltageSaturatesAtALocatedCorner) {
   d.add("BallScrewActuator", "act", {{"v_max", 1.0}});
   d.connect("slope.y", "v.u");
   d.connect("v.y", "act.V");
-  const Result r = simulate(d, tight(0.3, 1e-3));
+  const Result r = simulate(d, tight_options(0.3, 1e-3, 1e-12, 1e-14));
   ASSERT_EQ(r.events.size(), 1u);
   EXPECT_EQ(r.events[0].what, "zero crossing \"v_upper\" (rising)");
   EXPECT_NEAR(r.events[0].t, 0.1, 1e-9);

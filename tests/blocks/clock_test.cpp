@@ -20,7 +20,7 @@ TEST(Clock, OutputIsTheTime) {
   d.connect("c.y", "i.u");
   d.connect("c.y", "after.u1");
   d.connect("level.y", "after.u2");
-  SimOptions o = tight(3.0, 0.25);
+  SimOptions o = tight_options(3.0, 0.25);
   o.t_start = 0.5;
   const Result r = simulate(d, o);
   const auto y = r.column("c.y");

@@ -32,7 +32,7 @@ Diagram sine_friction(double phase) {
 }  // namespace
 
 TEST(CoulombViscousFriction, JumpsAtTheZeroCrossingsOfTheVelocity) {
-  const Result r = simulate(sine_friction(0.5), tight(7.0, 0.01));
+  const Result r = simulate(sine_friction(0.5), tight_options(7.0, 0.01));
   const auto ev = events_of(r, "f");
   ASSERT_EQ(ev.size(), 2u);
   EXPECT_NEAR(ev[0].t, kPi - 0.5, 1e-8);
@@ -57,7 +57,7 @@ TEST(CoulombViscousFriction, ZeroAtZeroVelocity) {
   d.add("Constant", "u", {{"value", {0.0, 2.0, -1.0}}});
   d.add("CoulombViscousFriction", "f", {{"coulomb", 0.5}, {"viscous", 0.25}, {"width", 3}});
   d.connect("u.y", "f.u");
-  const Result r = simulate(d, tight(1.0, 1.0));
+  const Result r = simulate(d, tight_options(1.0, 1.0));
   EXPECT_EQ(r.get("f.y").data, (std::vector<double>{0, 1, -0.75, 0, 1, -0.75}));
 }
 

@@ -18,15 +18,6 @@ const double kPi = std::acos(-1.0);
 
 double dead_zone(double u, double s, double e) { return u > e ? u - e : (u < s ? u - s : 0.0); }
 
-SimOptions tight(double t_end, double output_step) {
-  SimOptions opt;
-  opt.t_end = t_end;
-  opt.output_step = output_step;
-  opt.rtol = 1e-10;
-  opt.atol = 1e-12;
-  return opt;
-}
-
 }  // namespace
 
 TEST(DeadZone, SineEdgesAtAsinTimes) {
@@ -34,7 +25,7 @@ TEST(DeadZone, SineEdgesAtAsinTimes) {
   d.add("Sine", "u");
   d.add("DeadZone", "dz", {{"start", -0.25}, {"end", 0.5}});
   d.connect("u.y", "dz.u");
-  const Result r = simulate(d, tight(2 * kPi, 0.01));
+  const Result r = simulate(d, tight_options(2 * kPi, 0.01));
   const double a = std::asin(0.5), b = std::asin(0.25);
   const std::vector<std::pair<double, std::string>> expected = {
       {a, "zero crossing \"end\" (rising)"},
@@ -59,7 +50,7 @@ TEST(DeadZone, IntegralMatchesClosedForm) {
   d.add("Integrator", "i");
   d.connect("u.y", "dz.u");
   d.connect("dz.y", "i.u");
-  const Result r = simulate(d, tight(kPi, 0.0));
+  const Result r = simulate(d, tight_options(kPi, 0.0));
   EXPECT_NEAR(r.column("i.y").back(), std::sqrt(3.0) - kPi / 3.0, 1e-8);
 }
 
@@ -68,7 +59,7 @@ TEST(DeadZone, JumpAcrossTheZoneSwitchesAtTheStep) {
   d.add("Step", "s", {{"time", 1.0}, {"initial", -2.0}, {"final", 2.0}});
   d.add("DeadZone", "dz", {{"start", -1.0}, {"end", 1.5}});
   d.connect("s.y", "dz.u");
-  const Result r = simulate(d, tight(2.0, 0.5));
+  const Result r = simulate(d, tight_options(2.0, 0.5));
   EXPECT_EQ(r.column("dz.y"), (std::vector<double>{-1.0, -1.0, 0.5, 0.5, 0.5}));
 }
 
@@ -77,7 +68,7 @@ TEST(DeadZone, ZeroWidthZoneIsAnOffset) {
   d.add("Sine", "u");
   d.add("DeadZone", "dz", {{"start", 0.5}, {"end", 0.5}});
   d.connect("u.y", "dz.u");
-  const Result r = simulate(d, tight(2 * kPi, 0.01));
+  const Result r = simulate(d, tight_options(2 * kPi, 0.01));
   const auto y = r.column("dz.y");
   for (std::size_t i = 0; i < r.t.size(); ++i)
     EXPECT_NEAR(y[i], std::sin(r.t[i]) - 0.5, 1e-15) << "t = " << r.t[i];

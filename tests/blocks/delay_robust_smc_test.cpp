@@ -63,15 +63,6 @@ Diagram cascade(const DelayRobustSMC::Params& p, double td) {
   return d;
 }
 
-SimOptions tight(double t_end, double dt) {
-  SimOptions o;
-  o.t_end = t_end;
-  o.output_step = dt;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  return o;
-}
-
 double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
 
 }  // namespace
@@ -144,7 +135,7 @@ TEST(DelayRobustSMC, PerfectPredictorWithoutDelayTracksWithoutOvershoot) {
   // The true plant (188.32, 0.114449) is inside the box but not at its nominal point
   // (185.7, 0.113). No overshoot (< 0.1 %), S in the layer once reached, |e| <= boundary / lambda.
   const auto p = box();
-  const Result r = simulate(cascade(p, 0.0), tight(0.2, 1e-4));
+  const Result r = simulate(cascade(p, 0.0), tight_options(0.2, 1e-4));
   const auto y = r.column("y.y"), s = r.column("smc.S"), e = r.column("smc.e");
   EXPECT_LT(max_of(y), 1.001);
   for (std::size_t i = 0; i < r.t.size(); ++i) {
@@ -165,7 +156,7 @@ TEST(DelayRobustSMC, TransportDelayWithOutputPredictorTracksWithoutOvershoot) {
   // (The match is ~1e-4, not solver accuracy: the TransportDelay's history smooths the kink of u
   // at the boundary-layer corner, which excites the lightly damped plant a little.)
   const double td = 0.02;
-  const Result r = simulate(cascade(box(), td), tight(0.3, 1e-4));
+  const Result r = simulate(cascade(box(), td), tight_options(0.3, 1e-4));
   const auto y = r.column("y.y");
   EXPECT_LT(max_of(y), 1.001);
   EXPECT_GT(y.back(), 0.999);
@@ -177,7 +168,7 @@ TEST(DelayRobustSMC, TransportDelayWithOutputPredictorTracksWithoutOvershoot) {
 
 TEST(DelayRobustSMC, IdealSignEndsInTheChatteringGuard) {
   try {
-    simulate(cascade(box(0.0), 0.0), tight(0.1, 1e-4));
+    simulate(cascade(box(0.0), 0.0), tight_options(0.1, 1e-4));
     FAIL() << "expected the chattering guard";
   } catch (const SolverError& e) {
     EXPECT_NE(std::string(e.what()).find("chattering"), std::string::npos) << e.what();

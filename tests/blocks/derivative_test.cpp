@@ -12,12 +12,6 @@
 
 using namespace blocksim;
 
-namespace {
-
-SimOptions tight(double t_end, double output_step) { return tight_options(t_end, output_step); }
-
-}  // namespace
-
 TEST(Derivative, FilteredDerivativeOfASine) {
   // u = sin t, x(0) = 0: x = (sin t - tau cos t + tau e^{-t/tau}) / (1 + tau^2), y = (u - x)/tau,
   // which tends to (cos t + tau sin t) / (1 + tau^2), i.e. du/dt for small tau.
@@ -26,7 +20,7 @@ TEST(Derivative, FilteredDerivativeOfASine) {
   d.add("Sine", "u");
   d.add("Derivative", "der", {{"tau", tau}});
   d.connect("u.y", "der.u");
-  const Result r = simulate(d, tight(5.0, 0.01));
+  const Result r = simulate(d, tight_options(5.0, 0.01));
   const auto y = r.column("der.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double t = r.t[i];
@@ -43,7 +37,7 @@ TEST(Derivative, FilteredDerivativeOfARamp) {
   d.add("Ramp", "u", {{"slope", 2.0}, {"start_time", 1.0}});
   d.add("Derivative", "der", {{"tau", tau}});
   d.connect("u.y", "der.u");
-  const Result r = simulate(d, tight(2.0, 0.01));
+  const Result r = simulate(d, tight_options(2.0, 0.01));
   const auto y = r.column("der.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double t = r.t[i];
@@ -57,7 +51,7 @@ TEST(Derivative, ConstantInputGivesZeroFromTheStart) {
   d.add("Constant", "c", {{"value", {5.0, -3.0}}});
   d.add("Derivative", "der", {{"width", 2}});
   d.connect("c.y", "der.u");
-  const Result r = simulate(d, tight(1.0, 0.25));
+  const Result r = simulate(d, tight_options(1.0, 0.25));
   for (double y : r.get("der.y").data) EXPECT_EQ(y, 0.0);
 }
 

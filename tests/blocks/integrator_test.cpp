@@ -20,15 +20,6 @@ namespace {
 
 const double kPi = std::acos(-1.0);
 
-SimOptions tight(double t_end, double output_step) {
-  SimOptions opt;
-  opt.t_end = t_end;
-  opt.output_step = output_step;
-  opt.rtol = 1e-10;
-  opt.atol = 1e-12;
-  return opt;
-}
-
 // x' = cos t, x(0) = 0, limited to [-0.5, 0.5]: free until sin t = 0.5, held until cos t < 0,
 // free (falling by sin t - 1) until it reaches -0.5 at t = pi, held until cos t > 0, and so on.
 double limited_sine(double t) {
@@ -52,7 +43,7 @@ TEST(Integrator, PlainIntegratorIsUnchanged) {
   EXPECT_EQ(b.num_discrete_states(), 0);
   EXPECT_TRUE(b.zero_crossings().empty());
   EXPECT_TRUE(b.outputs()[0].feedthrough.empty());
-  const Result r = simulate(d, tight(2.0, 1.0));
+  const Result r = simulate(d, tight_options(2.0, 1.0));
   EXPECT_NEAR(r.get("i.y").data[4], 2.5, 1e-12);
   EXPECT_NEAR(r.get("i.y").data[5], -3.0, 1e-12);
   EXPECT_TRUE(r.events.empty());
@@ -63,7 +54,7 @@ TEST(Integrator, LimitedMatchesAnalyticPiecewiseSolution) {
   d.add("Sine", "u", {{"phase", kPi / 2}});  // cos t
   d.add("Integrator", "x", {{"lower", -0.5}, {"upper", 0.5}});
   d.connect("u.y", "x.u");
-  const Result r = simulate(d, tight(4 * kPi - 0.1, 0.01));
+  const Result r = simulate(d, tight_options(4 * kPi - 0.1, 0.01));
   const auto x = r.column("x.y");
   for (std::size_t i = 0; i < r.t.size(); ++i)
     EXPECT_NEAR(x[i], limited_sine(r.t[i]), 1e-8) << "t = " << r.t[i];
@@ -90,7 +81,7 @@ TEST(Integrator, HeldValueIsTheLimitExactly) {
   d.add("Constant", "c", {{"value", {2.0}}});
   d.add("Integrator", "x", {{"x0", {0.25}}, {"upper", 1.0}});
   d.connect("c.y", "x.u");
-  const Result r = simulate(d, tight(2.0, 0.125));
+  const Result r = simulate(d, tight_options(2.0, 0.125));
   const auto x = r.column("x.y");
   for (std::size_t i = 0; i < r.t.size(); ++i)
     if (r.t[i] > 0.375 + 1e-9) {  // the limit is reached at 0.375 to the root finder's tolerance
@@ -105,7 +96,7 @@ TEST(Integrator, ElementsHitTheirLimitsIndependently) {
   d.add("Constant", "c", {{"value", {1.0, -1.0}}});
   d.add("Integrator", "x", {{"x0", {0.0, 0.0}}, {"lower", -0.25}, {"upper", 0.5}});
   d.connect("c.y", "x.u");
-  const Result r = simulate(d, tight(1.0, 0.125));
+  const Result r = simulate(d, tight_options(1.0, 0.125));
   const auto& x = r.get("x.y").data;
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     EXPECT_NEAR(x[2 * i], std::min(r.t[i], 0.5), 1e-12) << "t = " << r.t[i];
@@ -125,7 +116,7 @@ TEST(Integrator, StartOnALimitWithZeroInput) {
   d.add("Sine", "u");
   d.add("Integrator", "x", {{"x0", {1.0}}, {"upper", 1.0}});
   d.connect("u.y", "x.u");
-  const Result r = simulate(d, tight(2.5 * kPi, 0.01));
+  const Result r = simulate(d, tight_options(2.5 * kPi, 0.01));
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_LT(r.events[0].t, 1e-9);  // x starts moving past upper: held from then on
   EXPECT_EQ(r.events[0].what, "zero crossing \"upper\" (rising)");
@@ -145,7 +136,7 @@ TEST(Integrator, InputReversedByAStepWhileHeld) {
   d.add("Step", "u", {{"time", 2.0}, {"initial", 1.0}, {"final", -1.0}});
   d.add("Integrator", "x", {{"upper", 1.0}});
   d.connect("u.y", "x.u");
-  const Result r = simulate(d, tight(3.5, 0.25));
+  const Result r = simulate(d, tight_options(3.5, 0.25));
   const auto x = r.column("x.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double t = r.t[i];
@@ -165,7 +156,7 @@ TEST(Integrator, ResetOnRisingEdgesOfAPulse) {
   EXPECT_EQ(b.inputs().size(), 2u);
   EXPECT_EQ(b.inputs()[1].name, "reset");
   EXPECT_TRUE(b.outputs()[0].feedthrough.empty());
-  const Result r = simulate(d, tight(3.0, 0.125));
+  const Result r = simulate(d, tight_options(3.0, 0.125));
   const auto x = r.column("x.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double t = r.t[i];
@@ -184,7 +175,7 @@ TEST(Integrator, ResetOnFallingOrEitherEdges) {
     d.connect("one.y", std::string(n) + ".u");
     d.connect("r.y", std::string(n) + ".reset");
   }
-  const Result r = simulate(d, tight(3.0, 0.125));
+  const Result r = simulate(d, tight_options(3.0, 0.125));
   const auto xf = r.column("fall.y"), xb = r.column("both.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double t = r.t[i];
@@ -203,7 +194,7 @@ TEST(Integrator, ResetByAContinuousSignal) {
   d.add("Integrator", "x", {{"x0", {0.25}}, {"reset", "either"}});
   d.connect("one.y", "x.u");
   d.connect("r.y", "x.reset");
-  const Result r = simulate(d, tight(7.0, 0.01));
+  const Result r = simulate(d, tight_options(7.0, 0.01));
   ASSERT_EQ(r.events.size(), 2u);
   const double e1 = kPi - 0.5, e2 = 2 * kPi - 0.5;
   EXPECT_NEAR(r.events[0].t, e1, 1e-8);
@@ -228,7 +219,7 @@ TEST(Integrator, SawtoothFromItsOwnOutputWithoutAlgebraicLoop) {
   d.connect("x.y", "err.u1");
   d.connect("one.y", "err.u2");
   d.connect("err.y", "x.reset");
-  SimOptions opt = tight(3.2, 0.0);
+  SimOptions opt = tight_options(3.2, 0.0);
   for (int k = 0; k < 32; ++k) opt.output_times.push_back(0.05 + 0.1 * k);  // off the resets
   const Result r = simulate(d, opt);
   // After each reset the reset signal jumps to -1 (a falling edge, ignored): the engine reports
@@ -255,7 +246,7 @@ TEST(Integrator, ResetWithLimits) {
   d.add("Integrator", "x", {{"upper", 0.75}, {"reset", "rising"}});
   d.connect("one.y", "x.u");
   d.connect("r.y", "x.reset");
-  const Result r = simulate(d, tight(5.0, 0.125));
+  const Result r = simulate(d, tight_options(5.0, 0.125));
   const auto x = r.column("x.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double t = r.t[i];

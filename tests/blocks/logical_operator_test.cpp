@@ -25,7 +25,7 @@ std::vector<double> table(const char* op, const std::vector<std::vector<double>>
     d.add("Constant", c, {{"value", inputs[i]}});
     d.connect(c + ".y", "l.u" + std::to_string(i + 1));
   }
-  const Result r = simulate(d, tight(1.0, 1.0));
+  const Result r = simulate(d, tight_options(1.0, 1.0));
   const Series& y = r.get("l.y");
   return std::vector<double>(y.data.begin(), y.data.begin() + 4);
 }
@@ -64,7 +64,7 @@ TEST(LogicalOperator, LogicSignalsSwitchAtTheirCrossings) {
   d.connect("sp.y", "and.u1");
   d.connect("cp.y", "and.u2");
   d.connect("and.y", "i.u");
-  const Result r = simulate(d, tight(3 * kPi, 0.01));
+  const Result r = simulate(d, tight_options(3 * kPi, 0.01));
   EXPECT_NEAR(r.column("i.y").back(), kPi, 1e-8);  // (0, pi/2) and (2 pi, 5 pi / 2)
   const auto y = r.column("and.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {

@@ -63,8 +63,6 @@ Json table_params(const char* method, const char* extrapolation) {
       {"breakpoints", kBp}, {"table", kV}, {"method", method}, {"extrapolation", extrapolation}};
 }
 
-SimOptions tight(double t_end) { return continuation_test::tight_off_events(t_end); }
-
 // Every zero crossing of the lookup in r is at a switching point of u = a sin(t) to 1e-8.
 void expect_events_on(const Result& r, const std::vector<double>& points, double a) {
   ASSERT_FALSE(r.events.empty());
@@ -91,7 +89,8 @@ int crossings(const std::vector<double>& points, double a, double t_end) {
 }  // namespace
 
 TEST(Lookup1D, LinearClipAgainstReferenceAndBreakpointsLocated) {
-  const Result r = simulate(sine_through(table_params("linear", "clip")), tight(10.0));
+  const Result r = simulate(sine_through(table_params("linear", "clip")),
+                            continuation_test::tight_off_events(10.0));
   const auto y = r.column("lut.y");
   for (std::size_t i = 0; i < r.t.size(); ++i)
     EXPECT_NEAR(y[i], linear_ref(2.0 * std::sin(r.t[i]), false), 1e-9) << "t = " << r.t[i];
@@ -102,7 +101,7 @@ TEST(Lookup1D, LinearClipAgainstReferenceAndBreakpointsLocated) {
 TEST(Lookup1D, IntegralIsSmoothBetweenEvents) {
   // Simpson on a fine grid between the switching instants (the integrand is smooth there).
   const double t_end = 4.0;
-  SimOptions o = tight(t_end);
+  SimOptions o = continuation_test::tight_off_events(t_end);
   o.output_times = {t_end};
   const Result r = simulate(sine_through(table_params("linear", "clip")), o);
   std::vector<double> cuts{0.0};
@@ -121,7 +120,8 @@ TEST(Lookup1D, IntegralIsSmoothBetweenEvents) {
 }
 
 TEST(Lookup1D, LinearExtrapolationContinuesTheEndSegments) {
-  const Result r = simulate(ramp_through(table_params("linear", "linear")), tight(4.0));
+  const Result r = simulate(ramp_through(table_params("linear", "linear")),
+                            continuation_test::tight_off_events(4.0));
   const auto u = r.column("u.y"), y = r.column("lut.y");
   for (std::size_t i = 0; i < r.t.size(); ++i)
     EXPECT_NEAR(y[i], linear_ref(u[i], true), 1e-9) << "u = " << u[i];
@@ -132,7 +132,8 @@ TEST(Lookup1D, LinearExtrapolationContinuesTheEndSegments) {
 }
 
 TEST(Lookup1D, NearestJumpsAtTheMidpoints) {
-  const Result r = simulate(sine_through(table_params("nearest", "clip")), tight(10.0));
+  const Result r = simulate(sine_through(table_params("nearest", "clip")),
+                            continuation_test::tight_off_events(10.0));
   const auto y = r.column("lut.y");
   for (std::size_t i = 0; i < r.t.size(); ++i)
     EXPECT_EQ(y[i], nearest_ref(2.0 * std::sin(r.t[i]))) << "t = " << r.t[i];
@@ -153,7 +154,7 @@ TEST(Lookup1D, CubicIsTheNaturalSpline) {
   for (const char* ex : {"clip", "linear"}) {
     Json q = p;
     q["extrapolation"] = ex;
-    const Result r = simulate(ramp_through(q), tight(4.5));
+    const Result r = simulate(ramp_through(q), continuation_test::tight_off_events(4.5));
     const auto u = r.column("u.y"), y = r.column("lut.y");
     const bool lin = std::string(ex) == "linear";
     for (std::size_t i = 0; i < r.t.size(); ++i) {
@@ -176,7 +177,7 @@ TEST(Lookup1D, CubicSplineIsC2AtInteriorKnots) {
                   {"method", "cubic"}};
   const double h = 1e-4;
   for (double knot : {-0.7, 0.0, 0.9}) {
-    SimOptions o = tight(4.0);
+    SimOptions o = continuation_test::tight_off_events(4.0);
     o.output_times.clear();
     for (int k : {-3, -2, -1, 1, 2, 3}) o.output_times.push_back(knot + 2.0 + k * h);
     const auto y = simulate(ramp_through(p), o).column("lut.y");  // y[0..2]: -3h..-h

@@ -65,8 +65,6 @@ Diagram path_through(const char* method, const char* extrapolation) {
   return d;
 }
 
-SimOptions tight(double t_end) { return continuation_test::tight_off_events(t_end); }
-
 // Every event of the lookup is on a switching point of one of the axes, to 1e-8.
 void expect_events_on(const Result& r, const std::vector<double>& rows,
                       const std::vector<double>& cols) {
@@ -87,7 +85,8 @@ void expect_events_on(const Result& r, const std::vector<double>& rows,
 
 TEST(Lookup2D, BilinearAgainstReferenceBothExtrapolations) {
   for (const char* ex : {"clip", "linear"}) {
-    const Result r = simulate(path_through("linear", ex), tight(12.0));
+    const Result r =
+        simulate(path_through("linear", ex), continuation_test::tight_off_events(12.0));
     const auto y = r.column("lut.y");
     const bool lin = std::string(ex) == "linear";
     for (std::size_t i = 0; i < r.t.size(); ++i)
@@ -98,7 +97,8 @@ TEST(Lookup2D, BilinearAgainstReferenceBothExtrapolations) {
 }
 
 TEST(Lookup2D, NearestJumpsAtTheMidpoints) {
-  const Result r = simulate(path_through("nearest", "clip"), tight(12.0));
+  const Result r =
+      simulate(path_through("nearest", "clip"), continuation_test::tight_off_events(12.0));
   const auto y = r.column("lut.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double want =

@@ -32,7 +32,7 @@ Diagram max_sin_cos() {
 }  // namespace
 
 TEST(MinMax, MaxOfSineAndCosineSwitchesWhereTheyCross) {
-  const Result r = simulate(max_sin_cos(), tight(2 * kPi, 0.01));
+  const Result r = simulate(max_sin_cos(), tight_options(2 * kPi, 0.01));
   const auto ev = events_of(r, "mm");
   ASSERT_EQ(ev.size(), 2u);
   EXPECT_NEAR(ev[0].t, kPi / 4, 1e-8);  // sin overtakes cos
@@ -55,7 +55,7 @@ TEST(MinMax, MinOverTheElementsOfOneInput) {
   d.connect("s.y", "mx.u1");
   d.connect("half.y", "mx.u2");
   d.connect("mx.y", "mm.u");
-  const Result r = simulate(d, tight(3.0, 0.01));
+  const Result r = simulate(d, tight_options(3.0, 0.01));
   const auto ev = events_of(r, "mm");
   ASSERT_EQ(ev.size(), 2u);
   EXPECT_NEAR(ev[0].t, kPi / 6, 1e-8);
@@ -76,7 +76,7 @@ TEST(MinMax, JumpPastTheSelectedInputSwitchesAtTheJump) {
   d.connect("s.y", "mm.u1");
   d.connect("one.y", "mm.u2");
   d.connect("mm.y", "i.u");
-  const Result r = simulate(d, tight(2.0, 0.5));
+  const Result r = simulate(d, tight_options(2.0, 0.5));
   EXPECT_EQ(r.column("mm.y"), (std::vector<double>{1, 1, 2, 2, 2}));
   EXPECT_NEAR(r.column("i.y").back(), 3.0, 1e-10);
 }

@@ -36,7 +36,7 @@ Diagram sine_control() {
 }  // namespace
 
 TEST(MultiportSwitch, SineControlSelectsThePortsInTurn) {
-  const Result r = simulate(sine_control(), tight(2 * kPi, 0.01));
+  const Result r = simulate(sine_control(), tight_options(2 * kPi, 0.01));
   // c = 2.5 at sin t = 1/3, c = 1.5 at sin t = -1/3; c stays within [0.5, 3.5], clamped.
   const double a = std::asin(1.0 / 3.0);
   const std::vector<std::pair<double, const char*>> expected = {
@@ -78,7 +78,7 @@ TEST(MultiportSwitch, ControlJumpAndOutOfRangeControl) {
   d.connect("a.y", "ms.u1");
   d.connect("b.y", "ms.u2");
   d.connect("c.y", "ms.u3");
-  const Result r = simulate(d, tight(2.0, 1.0));  // -4 selects u1; 2.6 rounds to 3
+  const Result r = simulate(d, tight_options(2.0, 1.0));  // -4 selects u1; 2.6 rounds to 3
   EXPECT_EQ(r.get("ms.y").data, (std::vector<double>{1, 2, 5, 6, 5, 6}));
 }
 

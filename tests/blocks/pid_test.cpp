@@ -12,15 +12,6 @@ using namespace blocksim;
 
 namespace {
 
-SimOptions tight(double t_end, double dt) {
-  SimOptions o;
-  o.t_end = t_end;
-  o.output_step = dt;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  return o;
-}
-
 // PID with input "error" driven by e(t) = e0 for t < 1 and e1 from t = 1 (a Step).
 Result error_step_response(const Json& pid, double e0, double e1, double t_end) {
   Diagram d;
@@ -29,7 +20,7 @@ Result error_step_response(const Json& pid, double e0, double e1, double t_end) 
   p["input"] = "error";
   d.add("PID", "pid", p);
   d.connect("e.y", "pid.e");
-  return simulate(d, tight(t_end, 0.05));
+  return simulate(d, tight_options(t_end, 0.05));
 }
 
 }  // namespace
@@ -43,7 +34,7 @@ TEST(Pid, PiLoopOnAnIntegratorMatchesClosedForm) {
   d.connect("r.y", "pid.r");
   d.connect("plant.y", "pid.y");
   d.connect("pid.u", "plant.u");
-  const Result r = simulate(d, tight(5.0, 0.1));
+  const Result r = simulate(d, tight_options(5.0, 0.1));
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double t = r.t[i];
     EXPECT_NEAR(r.column("plant.y")[i], 1 + std::exp(-t) - 2 * std::exp(-2 * t), 1e-8);
@@ -58,7 +49,7 @@ TEST(Pid, FilteredDerivativeOfARamp) {
   d.add("PID", "pid", {{"kp", 0.0}, {"kd", 2.0}, {"tf", 0.1}, {"input", "error"}});
   d.connect("one.y", "ramp.u");
   d.connect("ramp.y", "pid.e");
-  const Result r = simulate(d, tight(1.0, 0.05));
+  const Result r = simulate(d, tight_options(1.0, 0.05));
   for (std::size_t i = 0; i < r.t.size(); ++i)
     EXPECT_NEAR(r.column("pid.u")[i], 2 * (1 - std::exp(-10 * r.t[i])), 1e-8);
 }
@@ -72,7 +63,7 @@ TEST(Pid, SetpointWeights) {
         {{"kp", 2.0}, {"ki", 3.0}, {"kd", 0.5}, {"n", 20.0}, {"b", 0.25}, {"c", 0.5}});
   d.connect("r.y", "pid.r");
   d.connect("y.y", "pid.y");
-  const Result r = simulate(d, tight(0.5, 0.05));
+  const Result r = simulate(d, tight_options(0.5, 0.05));
   for (std::size_t i = 1; i < r.t.size(); ++i) {
     const double t = r.t[i];
     EXPECT_NEAR(r.column("pid.u")[i], 2 * 0.25 + 3 * t + 0.5 * 20 * 0.5 * std::exp(-20 * t), 1e-7)
@@ -137,7 +128,7 @@ TEST(Pid, SaturatedLoopRecoversFasterWithAntiWindup) {
     d.connect("r.y", "pid.r");
     d.connect("plant.y", "pid.y");
     d.connect("pid.u", "plant.u");
-    const Result res = simulate(d, tight(10.0, 0.01));
+    const Result res = simulate(d, tight_options(10.0, 0.01));
     double m = 0;
     for (double y : res.column("plant.y")) m = std::max(m, y);
     EXPECT_NEAR(res.column("plant.y").back(), 1.0, 1e-3);
@@ -157,7 +148,7 @@ TEST(Pid, DiscreteMatchesItsDifferenceEquations) {
         {{"kp", kp}, {"ki", ki}, {"kd", kd}, {"n", n}, {"sample_time", T}, {"input", "error"}});
   d.connect("one.y", "ramp.u");
   d.connect("ramp.y", "pid.e");
-  SimOptions opt = tight(1.0, 0.05);
+  SimOptions opt = tight_options(1.0, 0.05);
   const Result r = simulate(d, opt);
   double I = 0, F = 0;
   for (int k = 0; k <= 10; ++k) {

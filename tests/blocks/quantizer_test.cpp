@@ -36,7 +36,7 @@ TEST(Quantizer, RampStepsAtTheHalfIntervals) {
   d.add("Integrator", "i");
   d.connect("u.y", "q.u");
   d.connect("q.y", "i.u");
-  const Result r = simulate(d, tight(2.0, 0.01));
+  const Result r = simulate(d, tight_options(2.0, 0.01));
   const auto ev = events_of(r, "q");
   ASSERT_EQ(ev.size(), 4u);  // 0.25, 0.75, 1.25, 1.75
   for (std::size_t k = 0; k < ev.size(); ++k) {
@@ -53,7 +53,7 @@ TEST(Quantizer, RampStepsAtTheHalfIntervals) {
 }
 
 TEST(Quantizer, SineStepsAtTheArcsinesOfTheBoundaries) {
-  const Result r = simulate(quantized_sine(), tight(kPi, 0.01));
+  const Result r = simulate(quantized_sine(), tight_options(kPi, 0.01));
   // Up at asin 0.25 and asin 0.75, down at pi - asin 0.75 and pi - asin 0.25.
   const double a = std::asin(0.25), b = std::asin(0.75);
   const std::vector<std::pair<double, const char*>> expected = {
@@ -80,7 +80,7 @@ TEST(Quantizer, HalvesRoundAwayFromZeroAtTheStartAndJumpsAreSeen) {
   d.connect("c.y", "mx.u1");
   d.connect("s.y", "mx.u2");
   d.connect("mx.y", "q.u");
-  const Result r = simulate(d, tight(2.0, 1.0));
+  const Result r = simulate(d, tight_options(2.0, 1.0));
   EXPECT_EQ(r.get("q.y").data,
             (std::vector<double>{0.5, -0.5, 1.0, 0.0, 0.5, -0.5, 1.0, 2.0, 0.5, -0.5, 1.0, 2.0}));
 }

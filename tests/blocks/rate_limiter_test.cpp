@@ -64,7 +64,7 @@ TEST(RateLimiter, VectorElementsAreLimitedSeparately) {
   d.add("Constant", "c", {{"value", {1.0, -1.0}}});
   d.add("RateLimiter", "rl", {{"sample_time", 0.5}, {"width", 2}});  // +-0.5 per hit
   d.connect("c.y", "rl.u");
-  SimOptions o = tight(1.5, 0);
+  SimOptions o = tight_options(1.5, 0);
   o.output_times = {0.25, 0.75, 1.25};
   const Result r = simulate(d, o);
   EXPECT_EQ(r.get("rl.y").data, (std::vector<double>{0.5, -0.5, 1.0, -1.0, 1.0, -1.0}));

@@ -31,7 +31,7 @@ Diagram sine_against_half(const char* op) {
 }  // namespace
 
 TEST(RelationalOperator, SwitchesAtTheCrossingsOfASine) {
-  const Result r = simulate(sine_against_half(">"), tight(2 * kPi, 0.01));
+  const Result r = simulate(sine_against_half(">"), tight_options(2 * kPi, 0.01));
   const auto ev = events_of(r, "rel");
   ASSERT_EQ(ev.size(), 2u);
   EXPECT_NEAR(ev[0].t, kPi / 6, 1e-8);
@@ -47,7 +47,7 @@ TEST(RelationalOperator, SwitchesAtTheCrossingsOfASine) {
   }
   EXPECT_NEAR(r.column("i.y").back(), 2 * kPi / 3, 1e-8);  // true on (pi/6, 5 pi/6)
   // "<=" is the complement: true for 2 pi - 2 pi / 3.
-  EXPECT_NEAR(simulate(sine_against_half("<="), tight(2 * kPi, 0.1)).column("i.y").back(),
+  EXPECT_NEAR(simulate(sine_against_half("<="), tight_options(2 * kPi, 0.1)).column("i.y").back(),
               4 * kPi / 3, 1e-8);
 }
 
@@ -63,7 +63,7 @@ TEST(RelationalOperator, EveryOperatorAtATieAndApart) {
     d.add("RelationalOperator", "rel", {{"operator", op}, {"width", 3}});
     d.connect("a.y", "rel.u1");
     d.connect("b.y", "rel.u2");
-    const Result r = simulate(d, tight(1.0, 1.0));
+    const Result r = simulate(d, tight_options(1.0, 1.0));
     EXPECT_EQ(r.get("rel.y").data, (std::vector<double>{expected[0], expected[1], expected[2],
                                                         expected[0], expected[1], expected[2]}))
         << op;
@@ -80,7 +80,7 @@ TEST(RelationalOperator, JumpOntoEqualityIsSeenAtTheJump) {
   d.connect("s.y", "rel.u1");
   d.connect("half.y", "rel.u2");
   d.connect("rel.y", "i.u");
-  const Result r = simulate(d, tight(2.0, 0.5));
+  const Result r = simulate(d, tight_options(2.0, 0.5));
   EXPECT_EQ(r.column("rel.y"), (std::vector<double>{0, 0, 1, 1, 1}));
   EXPECT_NEAR(r.column("i.y").back(), 1.0, 1e-10);
 }

@@ -35,7 +35,7 @@ const Json kHysteresis = {
 TEST(Relay, HysteresisOfASineSwitchesAtAsinTimes) {
   // Off at the start (u = 0 is between the points); on where sin t rises to 0.5 (pi/6 + 2k pi),
   // off where it falls to -0.5 (7 pi / 6 + 2k pi).
-  const Result r = simulate(sine_relay(kHysteresis), tight(4 * kPi, 0.01));
+  const Result r = simulate(sine_relay(kHysteresis), tight_options(4 * kPi, 0.01));
   const auto ev = events_of(r, "r");
   ASSERT_EQ(ev.size(), 4u);
   for (int k = 0; k < 2; ++k) {
@@ -57,7 +57,7 @@ TEST(Relay, HysteresisOfASineSwitchesAtAsinTimes) {
 TEST(Relay, InitialStateHoldsOnlyBetweenThePoints) {
   Json on = kHysteresis;
   on["initial_on"] = true;
-  const Result r = simulate(sine_relay(on), tight(2 * kPi, 0.5));
+  const Result r = simulate(sine_relay(on), tight_options(2 * kPi, 0.5));
   const auto ev = events_of(r, "r");
   ASSERT_EQ(ev.size(), 1u);  // on from the start until 7 pi / 6
   EXPECT_NEAR(ev[0].t, 7 * kPi / 6, 1e-8);
@@ -67,12 +67,12 @@ TEST(Relay, InitialStateHoldsOnlyBetweenThePoints) {
   d.add("Constant", "c", {{"value", {-0.7}}});
   d.add("Relay", "r", on);
   d.connect("c.y", "r.u");
-  EXPECT_EQ(simulate(d, tight(1.0, 0.5)).column("r.y"), (std::vector<double>{-1, -1, -1}));
+  EXPECT_EQ(simulate(d, tight_options(1.0, 0.5)).column("r.y"), (std::vector<double>{-1, -1, -1}));
 }
 
 TEST(Relay, EqualPointsSwitchAtThePointOnTakesTheTie) {
   // on_point = off_point = 0: on for u >= 0. u = sin t starts on the point: on.
-  const Result r = simulate(sine_relay({}), tight(6.0, 0.01));  // before the rise at 2 pi
+  const Result r = simulate(sine_relay({}), tight_options(6.0, 0.01));  // before the rise at 2 pi
   const auto ev = events_of(r, "r");
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_NEAR(ev[0].t, kPi, 1e-8);
@@ -88,7 +88,7 @@ TEST(Relay, InputJumpPastOnPointSwitchesAtTheJump) {
   d.add("Integrator", "i");
   d.connect("s.y", "r.u");
   d.connect("r.y", "i.u");
-  const Result r = simulate(d, tight(2.0, 0.25));
+  const Result r = simulate(d, tight_options(2.0, 0.25));
   EXPECT_EQ(r.column("r.y"), (std::vector<double>{0, 0, 0, 0, 1, 1, 1, 1, 1}));
   EXPECT_NEAR(r.column("i.y").back(), 1.0, 1e-10);
 }
@@ -103,7 +103,7 @@ TEST(Relay, VectorElementsHaveTheirOwnState) {
   d.connect("s.y", "neg.u");
   d.connect("neg.y", "mx.u2");  // (sin t, -sin t)
   d.connect("mx.y", "r.u");
-  const Result r = simulate(d, tight(3.0, 0.0));
+  const Result r = simulate(d, tight_options(3.0, 0.0));
   const auto ev = events_of(r, "r");
   ASSERT_EQ(ev.size(), 1u);  // [1] off at pi / 6; [0] stays on (its off point is at 7 pi / 6)
   EXPECT_NEAR(ev[0].t, kPi / 6, 1e-8);

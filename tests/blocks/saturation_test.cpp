@@ -26,15 +26,6 @@ std::vector<EventRecord> events_of(const Result& r, const std::string& block) {
   return out;
 }
 
-SimOptions tight(double t_end, double output_step = 0.01) {
-  SimOptions opt;
-  opt.t_end = t_end;
-  opt.output_step = output_step;
-  opt.rtol = 1e-10;
-  opt.atol = 1e-12;
-  return opt;
-}
-
 }  // namespace
 
 TEST(Saturation, SineCornersAtAsinTimes) {
@@ -42,7 +33,7 @@ TEST(Saturation, SineCornersAtAsinTimes) {
   d.add("Sine", "u");
   d.add("Saturation", "sat", {{"lower", -0.5}, {"upper", 0.5}});
   d.connect("u.y", "sat.u");
-  const Result r = simulate(d, tight(4 * kPi));
+  const Result r = simulate(d, tight_options(4 * kPi, 0.01));
   // sin t = +-0.5 at t = a, pi - a, pi + a, 2 pi - a (a = asin 0.5) in each period.
   const double a = std::asin(0.5);
   const std::vector<std::pair<double, std::string>> expected = {
@@ -70,7 +61,7 @@ TEST(Saturation, IntegralOfSaturatedSineMatchesClosedForm) {
   d.add("Integrator", "i");
   d.connect("u.y", "sat.u");
   d.connect("sat.y", "i.u");
-  const Result r = simulate(d, tight(kPi, 0.0));
+  const Result r = simulate(d, tight_options(kPi, 0.0));
   EXPECT_NEAR(r.column("i.y").back(), 2.0 - std::sqrt(3.0) + kPi / 3.0, 1e-8);
 }
 
@@ -79,7 +70,7 @@ TEST(Saturation, InitialModeComesFromTheInput) {
   d.add("Constant", "c", {{"value", {3.0}}});
   d.add("Saturation", "sat");
   d.connect("c.y", "sat.u");
-  const Result r = simulate(d, tight(1.0, 0.5));
+  const Result r = simulate(d, tight_options(1.0, 0.5));
   EXPECT_EQ(r.column("sat.y"), (std::vector<double>{1.0, 1.0, 1.0}));
   EXPECT_TRUE(r.events.empty());
 }
@@ -93,7 +84,7 @@ TEST(Saturation, InputStepAcrossALimitSwitchesAtTheStep) {
   d.add("Integrator", "i");
   d.connect("s.y", "sat.u");
   d.connect("sat.y", "i.u");
-  const Result r = simulate(d, tight(2.0, 0.25));
+  const Result r = simulate(d, tight_options(2.0, 0.25));
   EXPECT_EQ(r.column("sat.y"), (std::vector<double>{0, 0, 0, 0, 1, 1, 1, 1, 1}));
   EXPECT_NEAR(r.column("i.y").back(), 1.0, 1e-10);  // int of 1 over [1, 2], not of 2
 }
@@ -109,7 +100,7 @@ TEST(Saturation, InputJumpAtAnotherBlocksZeroCrossing) {
   d.connect("u.y", "sgn.u");
   d.connect("sgn.y", "sat.u");
   d.connect("sat.y", "i.u");
-  const Result r = simulate(d, tight(1.5 * kPi));
+  const Result r = simulate(d, tight_options(1.5 * kPi, 0.01));
   const auto y = r.column("sat.y");
   for (std::size_t i = 1; i < r.t.size(); ++i)
     EXPECT_EQ(y[i], r.t[i] < kPi ? 0.5 : -0.5) << "t = " << r.t[i];
@@ -124,7 +115,7 @@ TEST(Saturation, InputStartingOnALimitLeavesTowardIt) {
   d.add("Sine", "u");
   d.add("Saturation", "sat", {{"lower", -2.0}, {"upper", 0.0}});
   d.connect("u.y", "sat.u");
-  const Result r = simulate(d, tight(5.0));
+  const Result r = simulate(d, tight_options(5.0, 0.01));
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_LT(r.events[0].t, 1e-9);
   EXPECT_EQ(r.events[0].what, "zero crossing \"upper\" (rising)");
@@ -144,7 +135,7 @@ TEST(Saturation, ElementsSwitchIndependently) {
   d.connect("a.y", "m.u1");
   d.connect("b.y", "m.u2");
   d.connect("m.y", "sat.u");
-  const Result r = simulate(d, tight(2 * kPi));
+  const Result r = simulate(d, tight_options(2 * kPi, 0.01));
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     EXPECT_NEAR(r.get("sat.y").data[2 * i], clamp(std::sin(r.t[i]), -1, 1), 1e-15);
     EXPECT_NEAR(r.get("sat.y").data[2 * i + 1], clamp(-2 * std::sin(r.t[i]), -1, 1), 1e-15);
@@ -168,7 +159,7 @@ TEST(Saturation, InfiniteLimitIsNoLimit) {
   const Block& sat = d.add("Saturation", "sat", {{"lower", "-inf"}, {"upper", 1.0}});
   d.connect("u.y", "sat.u");
   EXPECT_EQ(sat.zero_crossings().size(), 1u);  // no crossing for the infinite side
-  const Result r = simulate(d, tight(2 * kPi));
+  const Result r = simulate(d, tight_options(2 * kPi, 0.01));
   const auto y = r.column("sat.y");
   for (std::size_t i = 0; i < r.t.size(); ++i)
     EXPECT_NEAR(y[i], std::min(3 * std::sin(r.t[i]), 1.0), 1e-15);

@@ -18,15 +18,6 @@ const double kPi = std::acos(-1.0);
 
 double sign(double u) { return u > 0 ? 1.0 : (u < 0 ? -1.0 : 0.0); }
 
-SimOptions tight(double t_end, double output_step) {
-  SimOptions opt;
-  opt.t_end = t_end;
-  opt.output_step = output_step;
-  opt.rtol = 1e-10;
-  opt.atol = 1e-12;
-  return opt;
-}
-
 }  // namespace
 
 TEST(Sign, SquareWaveSwitchesAtZeroCrossings) {
@@ -36,7 +27,7 @@ TEST(Sign, SquareWaveSwitchesAtZeroCrossings) {
   d.add("Integrator", "i");
   d.connect("u.y", "s.u");
   d.connect("s.y", "i.u");
-  const Result r = simulate(d, tight(7.0, 0.01));
+  const Result r = simulate(d, tight_options(7.0, 0.01));
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_NEAR(r.events[0].t, kPi - 0.5, 1e-8);
   EXPECT_EQ(r.events[0].what, "zero crossing \"negative\" (falling)");
@@ -57,7 +48,7 @@ TEST(Sign, ZeroInputGivesZeroAndLeavingZeroIsSeen) {
   d.add("Sign", "s1");
   d.connect("zero.y", "s0.u");
   d.connect("down.y", "s1.u");
-  const Result r = simulate(d, tight(3.0, 0.25));
+  const Result r = simulate(d, tight_options(3.0, 0.25));
   for (double y : r.column("s0.y")) EXPECT_EQ(y, 0.0);
   const auto y1 = r.column("s1.y");
   EXPECT_EQ(y1[0], 0.0);  // -sin 0 = 0
@@ -77,7 +68,7 @@ TEST(Sign, ElementsAndJumps) {
   d.connect("st.y", "m.u1");
   d.connect("u.y", "m.u2");
   d.connect("m.y", "s.u");
-  const Result r = simulate(d, tight(4.0, 0.5));
+  const Result r = simulate(d, tight_options(4.0, 0.5));
   const auto& y = r.get("s.y").data;
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     EXPECT_EQ(y[2 * i], r.t[i] < 1.0 ? 1.0 : -1.0) << "t = " << r.t[i];

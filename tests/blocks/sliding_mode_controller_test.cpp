@@ -51,15 +51,6 @@ Diagram cascade(const SlidingModeController::Params& p, bool measured, double v 
   return d;
 }
 
-SimOptions tight(double t_end, double dt) {
-  SimOptions o;
-  o.t_end = t_end;
-  o.output_step = dt;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  return o;
-}
-
 double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
 
 // The error e(t) of the nominal loop after a unit reference step at t = 0 (docs/smc.md, 2.3):
@@ -124,7 +115,7 @@ TEST(SlidingModeController, CascadeMatchesTheClosedFormSlidingResponse) {
   // Tolerance 1e-7.
   const double lambda = 100, rho = 0.5, phi = 0.05;
   const double t1 = (lambda - phi) / (kWn * kWn * rho);
-  SimOptions o = tight(0.2, 1e-4);
+  SimOptions o = tight_options(0.2, 1e-4);
   o.log_events = true;
   const Result r = simulate(cascade(params(lambda, rho, phi), true), o);
   ASSERT_GE(r.events.size(), 1u);
@@ -149,7 +140,7 @@ TEST(SlidingModeController, ReferenceStepAtAnEventIsHandledAtOnce) {
   // layer. sat() is evaluated from S itself, so the response is the closed form shifted by 0.05.
   const double lambda = 100, rho = 0.5, phi = 0.05, t_ref = 0.05;
   const Result r =
-      simulate(cascade(params(lambda, rho, phi), true, 0.0, 0.0, t_ref), tight(0.2, 1e-4));
+      simulate(cascade(params(lambda, rho, phi), true, 0.0, 0.0, t_ref), tight_options(0.2, 1e-4));
   const auto y = r.column("y.y");
   for (std::size_t i = 0; i < r.t.size(); ++i) {
     const double exact = r.t[i] < t_ref ? 0.0 : 1 - sliding_error(r.t[i] - t_ref, lambda, rho, phi);
@@ -161,7 +152,8 @@ TEST(SlidingModeController, RejectsABoundedDisturbance) {
   // v = 0.3 <= rho = 0.5 from t = 0.1 (alone it would shift y by 30 %): S settles inside the
   // boundary layer at S = -boundary v / rho, so e -> -boundary v / (rho lambda) = -3e-4.
   const double lambda = 100, rho = 0.5, phi = 0.05, v = 0.3;
-  const Result r = simulate(cascade(params(lambda, rho, phi), true, v, 0.1), tight(0.4, 1e-4));
+  const Result r =
+      simulate(cascade(params(lambda, rho, phi), true, v, 0.1), tight_options(0.4, 1e-4));
   const auto s = r.column("smc.S"), e = r.column("smc.e");
   // |S| <= boundary once reached (t1 = 5.6 ms); then e' = S - lambda e keeps |e| <= boundary /
   // lambda after the step transient (e(0.1) ~ 6e-5) has decayed.
@@ -191,7 +183,7 @@ TEST(SlidingModeController, FilteredDerivativeOfARamp) {
   d.connect("one.y", "ramp.u");
   d.connect("ramp.y", "smc.y");
   d.connect("zero.y", "smc.y_ref");
-  const Result r = simulate(d, tight(0.1, 0.001));
+  const Result r = simulate(d, tight_options(0.1, 0.001));
   for (std::size_t i = 0; i < r.t.size(); ++i)
     EXPECT_NEAR(r.column("smc.e_dot")[i], -(1 - std::exp(-r.t[i] / 0.01)), 1e-8)
         << "t = " << r.t[i];
@@ -204,7 +196,7 @@ TEST(SlidingModeController, CascadeWithFilteredDerivativeHasNoOvershoot) {
   // again: more events, still no overshoot; docs/smc.md).
   auto p = params(100.0, 0.5, 1.0);
   p.tau = 2e-5;
-  const Result r = simulate(cascade(p, false), tight(0.2, 1e-4));
+  const Result r = simulate(cascade(p, false), tight_options(0.2, 1e-4));
   const auto y = r.column("y.y"), s = r.column("smc.S");
   ASSERT_EQ(r.events.size(), 1u);  // entering the layer
   EXPECT_EQ(r.events[0].what, "zero crossing \"layer_upper\" (falling)");

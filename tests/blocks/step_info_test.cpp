@@ -105,7 +105,7 @@ Diagram first_order(double tau, double t_step, double final, bool with_derivativ
   return d;
 }
 
-SimOptions tight(double t_end) { return tight_options(t_end, t_end / 100); }
+SimOptions tight_100_samples(double t_end) { return tight_options(t_end, t_end / 100); }
 
 double last(const Result& r, const std::string& port) { return r.column("si." + port).back(); }
 
@@ -114,7 +114,7 @@ double last(const Result& r, const std::string& port) { return r.column("si." + 
 TEST(StepInfo, SecondOrderMatchesClosedForm) {
   // A step 0.5 -> 2.5 at t = 0.01: metrics are relative to the step size 2, times from t_step.
   const double t_step = 0.01, y0 = 0.5, y1 = 2.5, a = y1 - y0, t_end = 0.3;
-  const Result r = simulate(second_order(t_step, y0, y1, true), tight(t_end));
+  const Result r = simulate(second_order(t_step, y0, y1, true), tight_100_samples(t_end));
 
   const double b = std::sqrt(1 - kZeta * kZeta);
   const double mp = std::exp(-kZeta * M_PI / b), tp = M_PI / (kWn * b);
@@ -138,7 +138,8 @@ TEST(StepInfo, SecondOrderMatchesClosedForm) {
 
 TEST(StepInfo, RunningValuesBeforeTheMetricsAreReached) {
   const double b = std::sqrt(1 - kZeta * kZeta), tp = M_PI / (kWn * b);
-  const SimOptions o = tight(0.3 * tp);  // after the 10 % crossing, before 90 % (h2 = 0.39)
+  const SimOptions o =
+      tight_100_samples(0.3 * tp);  // after the 10 % crossing, before 90 % (h2 = 0.39)
   const Result r = simulate(second_order(0.0, 0.0, 1.0, true), o);
   EXPECT_EQ(last(r, "rise_time"), -1.0);
   EXPECT_NEAR(last(r, "settling_2"), o.t_end, 1e-15);  // outside the band: t - t_step
@@ -150,7 +151,7 @@ TEST(StepInfo, RunningValuesBeforeTheMetricsAreReached) {
 TEST(StepInfo, PeakFromSamplesWithoutDerivative) {
   // u_dot unconnected: the largest value at accepted steps, never above the true peak (beyond
   // solver error) and within 1e-3 of it here.
-  const Result r = simulate(second_order(0.0, 0.0, 1.0, false), tight(0.3));
+  const Result r = simulate(second_order(0.0, 0.0, 1.0, false), tight_100_samples(0.3));
   const double b = std::sqrt(1 - kZeta * kZeta);
   const double mp = std::exp(-kZeta * M_PI / b), tp = M_PI / (kWn * b);
   EXPECT_LE(last(r, "overshoot"), mp * (1 + 1e-8));
@@ -165,7 +166,8 @@ TEST(StepInfo, FirstOrderRisingAndFalling) {
   for (bool with_derivative : {true, false})
     for (double final : {2.0, -3.0}) {
       SCOPED_TRACE(testing::Message() << "final " << final << " u_dot " << with_derivative);
-      const Result r = simulate(first_order(tau, t_step, final, with_derivative), tight(t_end));
+      const Result r =
+          simulate(first_order(tau, t_step, final, with_derivative), tight_100_samples(t_end));
       const double y_end = final * (1 - std::exp(-(t_end - t_step) / tau));
       EXPECT_EQ(last(r, "overshoot"), 0.0);
       EXPECT_EQ(last(r, "undershoot"), 0.0);
@@ -182,7 +184,7 @@ TEST(StepInfo, FirstOrderRisingAndFalling) {
 TEST(StepInfo, NotSettledAndNotRisen) {
   // Stopped at t_step + 2 tau: past 10 % (ln(10/9) tau), before 90 % (ln 10 tau).
   const double tau = 0.1, t_step = 0.5, t_end = t_step + 2 * tau;
-  const Result r = simulate(first_order(tau, t_step, 1.0, true), tight(t_end));
+  const Result r = simulate(first_order(tau, t_step, 1.0, true), tight_100_samples(t_end));
   EXPECT_EQ(last(r, "rise_time"), -1.0);
   EXPECT_NEAR(last(r, "settling_2"), t_end - t_step, 1e-14);
   EXPECT_NEAR(last(r, "settling_5"), t_end - t_step, 1e-14);
@@ -206,7 +208,7 @@ TEST(StepInfo, UnderOvershootOfADipAndCustomLevels) {
   d.connect("two.y", "u.u1");
   d.connect("fast.y", "u.u2");
   d.connect("u.y", "si.u");
-  const Result r = simulate(d, tight(1.5));
+  const Result r = simulate(d, tight_100_samples(1.5));
   auto u = [](double t) { return 2 * (1 - std::exp(-t / 0.1)) - (1 - std::exp(-t / 0.01)); };
   const double t_min = std::log(5.0) / 90;
   EXPECT_NEAR(last(r, "undershoot"), -u(t_min), 1e-4);  // sampled: u_dot unconnected
@@ -226,7 +228,7 @@ TEST(StepInfo, JumpingInputAndInsideTheBandFromTheStart) {
   d.add("Step", "ref", {{"time", 0.25}, {"final", 1.0}});
   d.add("StepInfo", "si", {{"final", 1.0}, {"t_step", 0.25}});
   d.connect("ref.y", "si.u");
-  const Result r = simulate(d, tight(1.0));
+  const Result r = simulate(d, tight_100_samples(1.0));
   EXPECT_EQ(last(r, "rise_time"), 0.0);
   EXPECT_EQ(last(r, "settling_2"), 0.0);
   EXPECT_EQ(last(r, "settling_5"), 0.0);
@@ -239,7 +241,7 @@ TEST(StepInfo, JumpingInputAndInsideTheBandFromTheStart) {
   c.add("Constant", "one", {{"value", 1.0}});
   c.add("StepInfo", "si", {{"final", 1.0}, {"t_step", 0.1}});
   c.connect("one.y", "si.u");
-  const Result rc = simulate(c, tight(1.0));
+  const Result rc = simulate(c, tight_100_samples(1.0));
   EXPECT_EQ(rc.column("si.rise_time").back(), 0.0);
   EXPECT_EQ(rc.column("si.settling_2").back(), 0.0);
   EXPECT_EQ(rc.column("si.t_peak").back(), 0.0);  // the earliest of equal values

@@ -33,7 +33,7 @@ Diagram sine_switch(const Json& params) {
 }  // namespace
 
 TEST(Switch, SwitchesAtTheThresholdCrossingsOfASine) {
-  const Result r = simulate(sine_switch({{"threshold", 0.5}}), tight(2 * kPi, 0.01));
+  const Result r = simulate(sine_switch({{"threshold", 0.5}}), tight_options(2 * kPi, 0.01));
   // sin t = 0.5 at a = pi / 6 (rising) and pi - a (falling).
   const double a = kPi / 6;
   const auto ev = events_of(r, "sw");
@@ -70,7 +70,7 @@ TEST(Switch, CriteriaAtATieAndNonZero) {
   d.connect("half.y", "gt.u2");
   d.connect("zero.y", "nz0.u2");
   d.connect("half.y", "nz1.u2");
-  const Result r = simulate(d, tight(1.0, 0.5));
+  const Result r = simulate(d, tight_options(1.0, 0.5));
   EXPECT_EQ(r.column("ge.y"), (std::vector<double>{1, 1, 1}));  // 0.5 >= 0.5
   EXPECT_EQ(r.column("gt.y"), (std::vector<double>{2, 2, 2}));  // not 0.5 > 0.5
   EXPECT_EQ(r.column("nz0.y"), (std::vector<double>{2, 2, 2}));
@@ -97,7 +97,7 @@ TEST(Switch, ControlSteppingOntoAndLeavingTheThreshold) {
   d.connect("zero.y", "nz.u3");
   d.connect("step.y", "nz.u2");
   d.connect("nz.y", "i.u");
-  const Result r = simulate(d, tight(2.0, 0.25));
+  const Result r = simulate(d, tight_options(2.0, 0.25));
   // u2 may be exactly 0 at t = 1 (a ramp is exact; 1 is an output time): then mode 0 (the tie,
   // set by a refresh or a crossing) comes first and mode -1 a moment later, with the same output.
   const auto ev = events_of(r, "gt");
@@ -125,7 +125,7 @@ TEST(Switch, VectorElementsSwitchSeparately) {
   d.connect("a.y", "sw.u1");
   d.connect("u2.y", "sw.u2");
   d.connect("b.y", "sw.u3");
-  const Result r = simulate(d, tight(4.0, 0.0));
+  const Result r = simulate(d, tight_options(4.0, 0.0));
   const auto ev = events_of(r, "sw");
   ASSERT_EQ(ev.size(), 3u);  // [1] above at pi/6, [1] below at 5 pi / 6, [0] below later
   EXPECT_NEAR(ev[0].t, kPi / 6, 1e-8);

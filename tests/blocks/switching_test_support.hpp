@@ -1,5 +1,6 @@
-// Helpers of the switching blocks' tests (Switch, Relay, RateLimiter, ...): tight settings, the
-// events of one block, and a snapshot continuation compared with the whole run.
+// Helpers of the switching blocks' tests (Switch, Relay, RateLimiter, ...): the events of one
+// block, and a snapshot continuation compared with the whole run (tight settings:
+// tight_options, test_support.hpp).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,19 +13,11 @@
 #include "blocksim/diagram.hpp"
 #include "blocksim/model.hpp"
 #include "blocksim/simulator.hpp"
+#include "test_support.hpp"
 
 namespace switching_test {
 
 inline const double kPi = std::acos(-1.0);
-
-inline blocksim::SimOptions tight(double t_end, double output_step) {
-  blocksim::SimOptions o;
-  o.t_end = t_end;
-  o.output_step = output_step;
-  o.rtol = 1e-10;
-  o.atol = 1e-12;
-  return o;
-}
 
 // `params` with the entries of `extra` set over them.
 inline blocksim::Json merged(blocksim::Json params, const blocksim::Json& extra) {
@@ -44,7 +37,7 @@ inline void feed_sum(blocksim::Diagram& d, const std::string& a, const std::stri
 // For sampled blocks (hits every ts from 0): output at the n times halfway between the hits,
 // where y is y[k] without an ambiguity at t_k, over [0, n ts].
 inline blocksim::SimOptions between_hits(int n, double ts) {
-  blocksim::SimOptions o = tight(ts * n, 0);
+  blocksim::SimOptions o = tight_options(ts * n, 0);
   for (int k = 0; k < n; ++k) o.output_times.push_back(ts * (k + 0.5));
   return o;
 }
@@ -67,7 +60,7 @@ inline double continuation_error(const blocksim::Diagram& d, double t1, double t
   std::vector<double> grid;
   for (long k = 0; k * dt <= t_end + 1e-12; ++k)  // t1 itself where k dt rounds near it
     grid.push_back(std::fabs(k * dt - t1) < 1e-9 ? t1 : k * dt);
-  blocksim::SimOptions o = tight(t_end, 0);
+  blocksim::SimOptions o = tight_options(t_end, 0);
   o.output_times = grid;
   const blocksim::Result whole = blocksim::simulate(m, o);
   blocksim::SimOptions a = o;

@@ -16,8 +16,6 @@
 using namespace blocksim;
 
 namespace {
-SimOptions tight(double t_end) { return continuation_test::tight_off_events(t_end); }
-
 // u -> VTD with the delay from block "d" (added by the caller). u = sin(t) comes from a
 // harmonic oscillator (two integrators), so that the solver's steps, and with them the
 // recorded history, resolve it (a Sine block alone has no state to control the step); or u is
@@ -53,7 +51,7 @@ TEST(VariableTransportDelay, ConstantDelayMatchesTransportDelay) {
   d = with_delay(d, {{"max_delay", 2.0}});
   d.add("TransportDelay", "td", {{"delay", 0.7}});
   d.connect("u.y", "td.u");
-  const Result r = simulate(d, tight(8.0));
+  const Result r = simulate(d, continuation_test::tight_off_events(8.0));
   const auto y = r.column("vtd.y"), ref = r.column("td.y");
   double worst = 0.0, worst_td = 0.0;
   for (std::size_t i = 0; i < r.t.size(); ++i) {
@@ -67,7 +65,8 @@ TEST(VariableTransportDelay, ConstantDelayMatchesTransportDelay) {
 
 TEST(VariableTransportDelay, RampDelayAgainstTheClosedFormAndClamped) {
   // y = sin(t - 0.2 - 0.1 t) from t - d(t) = 0 (t = 2/9) on; d clamps at 0.5 from t = 3.
-  const Result r = simulate(with_delay(ramp_delay(), {{"max_delay", 0.5}}), tight(8.0));
+  const Result r = simulate(with_delay(ramp_delay(), {{"max_delay", 0.5}}),
+                            continuation_test::tight_off_events(8.0));
   const auto y = r.column("vtd.y");
   double worst = 0.0;
   for (std::size_t i = 0; i < r.t.size(); ++i) {
@@ -80,7 +79,8 @@ TEST(VariableTransportDelay, RampDelayAgainstTheClosedFormAndClamped) {
 
 TEST(VariableTransportDelay, DelayedStepIsReleasedAtTheCrossing) {
   // u steps to 1 at t = 1: y steps when t - 0.2 - 0.1 t = 1, t = 4/3.
-  const Result r = simulate(with_delay(ramp_delay(), {{"max_delay", 1.0}}, true), tight(3.0));
+  const Result r = simulate(with_delay(ramp_delay(), {{"max_delay", 1.0}}, true),
+                            continuation_test::tight_off_events(3.0));
   int releases = 0;
   for (const auto& e : r.events) {
     if (e.block != "vtd") continue;
@@ -99,7 +99,7 @@ TEST(VariableTransportDelay, SnapshotContinuationMatchesTheWholeRun) {
   Diagram d = with_delay(ramp_delay(), {{"max_delay", 0.6}});
   d.add("Integrator", "i");
   d.connect("vtd.y", "i.u");
-  SimOptions o = tight(6.0);
+  SimOptions o = continuation_test::tight_off_events(6.0);
   const auto s = continuation_test::split_at(d, o, 2.5);
   // The restart changes the solver's steps, so the history recorded after t1 differs at the
   // level of its interpolation error (measured 1.5e-7); a history lost at t1 would give O(1).

@@ -56,14 +56,14 @@ struct Twin {
   }
 };
 
-SimOptions tight(double t_end) {
+SimOptions tight_20_samples(double t_end) {
   SimOptions o = tight_options(t_end, t_end / 20, 1e-10, 1e-12);
   return o;
 }
 
 void expect_same_run(const Twin& twin, const std::vector<std::string>& signals, double t_end,
                      double tol, const std::string& where) {
-  SimOptions o = tight(t_end);
+  SimOptions o = tight_20_samples(t_end);
   o.log = signals;
   const Result a = simulate(twin.plain, o);
   const Result b = simulate(twin.unfolded, o);
@@ -174,7 +174,7 @@ TEST(LinearFold, AFanInBeyondTheTermLimitIsComputedOnceAndStillAgrees) {
   }
   expect_same_run(t, {"x0.y", "x23.y", "avg.y"}, 3.0, 1e-7, "fan-in");
   // The folded right-hand side (central differences) against the assembled Jacobian.
-  const SimOptions o = tight(0.5);
+  const SimOptions o = tight_20_samples(0.5);
   const Model m(t.plain);
   expect_matches(jacobian_at(m, run_until(o, 0.5)), 1e-6, "fan-in");
 }
@@ -193,7 +193,7 @@ TEST(LinearFold, ANonLinearReaderInsideALinearChainSeesItsInput) {
   d.connect("k.y", "sat.u");
   d.connect("sat.y", "h.u");
   d.connect("h.y", "x.u");
-  SimOptions o = tight(2.0);
+  SimOptions o = tight_20_samples(2.0);
   o.log = {"x.y"};
   const Result r = simulate(d, o);
   EXPECT_NEAR(r.at("x.y", 0.6), 0.75 * 0.36, 1e-9);  // 0.75 t^2 before the limit
@@ -209,7 +209,7 @@ TEST(LinearFold, WideBlocksFoldInTimeLinearInTheirWidth) {
   d.add("Gain", "k", {{"k", 2.0}, {"width", n}});
   d.connect("x.y", "k.u");
   d.connect("k.y", "x.u");
-  SimOptions o = tight(0.01);
+  SimOptions o = tight_20_samples(0.01);
   o.log = {"x.y"};
   const Result r = simulate(d, o);
   EXPECT_NEAR(r.series.at(0).data.back(), std::exp(0.02), 1e-8);
