@@ -28,17 +28,24 @@ long run(const std::string& problem, char** a, int n) {
     if (i >= n) throw std::invalid_argument("missing argument " + std::to_string(i + 1));
     return std::atof(a[i]);
   };
+  auto count = [&](int i, int least) {  // a size argument: a whole number >= least
+    const double v = arg(i);
+    if (!(v >= least && v <= 1e7) || v != static_cast<long>(v))
+      throw std::invalid_argument("argument " + std::to_string(i + 1) + " must be a whole number " +
+                                  ">= " + std::to_string(least));
+    return static_cast<int>(v);
+  };
   if (problem == "dc_motor") return run_dc_motor(0.5, 1e-3, 17.0, false, arg(0) != 0).steps;
   if (problem == "ensemble") {
-    const int cases = static_cast<int>(arg(0));
+    const int cases = count(0, 2);
     std::vector<double> kp;
-    for (int i = 0; i < cases; ++i) kp.push_back(12.0 + 10.0 * i / (cases - 1));
-    run_dc_motor_ensemble(kp, static_cast<int>(arg(1)), arg(2) != 0);
+    for (int i = 0; i < cases; ++i) kp.push_back(loops_kp(i, cases));  // evenly in [12, 22]
+    run_dc_motor_ensemble(kp, count(1, 1), arg(2) != 0);
     return cases;
   }
-  if (problem == "lag_chain") return run_lag_chain(static_cast<long>(arg(0))).steps;
-  if (problem == "loops") return run_loops(static_cast<int>(arg(0)), arg(1) != 0).steps;
-  if (problem == "relays") return run_relays(static_cast<int>(arg(0)), arg(1), arg(2)).steps;
+  if (problem == "lag_chain") return run_lag_chain(count(0, 1)).steps;
+  if (problem == "loops") return run_loops(count(0, 2), arg(1) != 0).steps;
+  if (problem == "relays") return run_relays(count(0, 1), arg(1), arg(2)).steps;
   throw std::invalid_argument("unknown problem \"" + problem + "\"");
 }
 

@@ -50,8 +50,9 @@ struct Reference {
 inline Reference debian_reference(int reps, const std::string& args) {
   Reference r;
 #ifdef HANDWRITTEN_DEBIAN
+  // The path in single quotes (a build folder may have spaces); args are numbers and names.
   const std::string command =
-      std::string(HANDWRITTEN_DEBIAN) + " " + std::to_string(reps) + " " + args;
+      "'" + std::string(HANDWRITTEN_DEBIAN) + "' " + std::to_string(reps) + " " + args;
   if (FILE* p = popen(command.c_str(), "r")) {
     if (std::fscanf(p, "%lf %ld", &r.seconds, &r.steps) != 2) r.seconds = std::nan("");
     if (pclose(p) != 0) r.seconds = std::nan("");
