@@ -46,7 +46,10 @@ ModelEval::ModelEval(const Model& m) : model_(m) {
     if (rhs[k]) rhs_eval_.push_back(eval_[k]);
     if (roots[k]) root_eval_.push_back(eval_[k]);
   }
+  for (int b : m.zc_blocks())
+    zc_steps_.push_back({m.blocks()[b].block.get(), &contexts_[b], m.blocks()[b].zc_offset, b});
   fold_linear_rhs();
+  fold_roots();
 }
 
 void ModelEval::select_accepted(const std::vector<int>& logged_offsets) {
@@ -223,15 +226,12 @@ void ModelEval::derivatives_not_finite(const double* dx) {
 }
 
 void ModelEval::eval_zero_crossings(double* g) {
-  int current = -1;
+  const ZcStep* z = zc_steps_.data();
+  const ZcStep* last = z + zc_steps_.size();
   try {
-    for (int b : model_.zc_blocks()) {
-      current = b;
-      const FlatBlock& fb = model_.blocks()[b];
-      fb.block->calc_zero_crossings(contexts_[b], g + fb.zc_offset);
-    }
+    for (; z != last; ++z) z->block->calc_zero_crossings(*z->ctx, g + z->offset);
   } catch (...) {
-    rethrow_naming(current);
+    rethrow_naming(z->flat);
   }
 }
 

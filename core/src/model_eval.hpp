@@ -61,7 +61,9 @@ class ModelEval {
   // integrated reads (measurements, displays, logged-only signals) wait for accepted points.
   // With linear blocks folded (fold_linear_rhs), only the outputs non-linear blocks read are
   // computed; the others are substituted into their readers.
-  bool eval_rhs_outputs() { return eval_some(folded() ? rhs_fold_ : rhs_eval_); }
+  bool eval_rhs_outputs() {
+    return folded() ? eval_folded(rhs_fold_, rhs_eval_) : eval_some(rhs_eval_);
+  }
   // Step k of the schedule alone (the start initialises blocks between steps); an algebraic
   // loop is solved at its last step, when all its blocks are initialised.
   void eval_output_step(std::size_t k) {
@@ -82,7 +84,9 @@ class ModelEval {
   // (trim's free inputs): readers see the held value. Not for runs: evaluation then takes a
   // slower path that applies the holds after each step.
   void hold(std::vector<std::pair<int, double>> values) { held_ = std::move(values); }
-  bool eval_root_outputs() { return eval_some(root_eval_); }
+  bool eval_root_outputs() {
+    return roots_folded() ? eval_folded(root_fold_, root_eval_) : eval_some(root_eval_);
+  }
 
   // dx/dt at the frame (outputs evaluated). 0, or 1 for a non-finite derivative (noted). A
   // folded evaluation that is not finite is done again unfolded, which names the block whose
@@ -151,6 +155,7 @@ class ModelEval {
     int width;
     int flat;             // index in the model, for messages
     bool linear = false;  // evaluated from its terms lin_[lin_begin, lin_end) (Block::linear())
+    bool rows = false;    // folded schedules: linear rows of several steps, dst = signal offsets
     int lin_begin = 0, lin_end = 0;
     int loop = -1;        // the algebraic loop (Model::loops()) it belongs to
     bool solves = false;  // the first step of a loop: the loop is solved here, all its steps
@@ -181,19 +186,33 @@ class ModelEval {
       out[k] = acc;
     }
   }
-  // out[dst] = the sum of a run of terms with that dst, for each run in [t, last).
-  void eval_rows(double* out, const LinearTerm* t, const LinearTerm* last) const {
+  // out[dst] = the sum of a run of terms with that dst, for each run in [t, last). Returns
+  // whether every sum is finite (0 * a sum is 0 unless it is infinite or NaN).
+  bool eval_rows(double* out, const LinearTerm* t, const LinearTerm* last) const {
     const double* sig = frame.signals;
     const double* xs = frame.x;
+    double check = 0.0;
     while (t != last) {
       const int dst = t->dst;
       double acc = 0.0;
       for (; t != last && t->dst == dst; ++t)
         acc += t->value * (t->src >= 0 ? sig[t->src] : xs[-t->src - 1]);
       out[dst] = acc;
+      check += acc * 0.0;
     }
+    return check == 0.0;
+  }
+  // A step of linear rows (folded schedules), into the signal buffer; a non-finite sum is
+  // noted for eval_folded.
+  void run_rows(const EvalStep& e) {
+    rows_finite_ = eval_rows(frame.signals, lin_.data() + e.lin_begin, lin_.data() + e.lin_end) &&
+                   rows_finite_;
   }
   void run_one(const EvalStep& e) {
+    if (e.rows) {
+      run_rows(e);
+      return;
+    }
     if (e.linear) {
       eval_linear(e.y, e.width, e.lin_begin, e.lin_end);
       return;
@@ -236,7 +255,9 @@ class ModelEval {
   const EvalStep* run_plain(const EvalStep* e, const EvalStep* last) {
     try {  // free unless something throws: no work per block beyond remembering which one
       for (; e != last && !e->solves; ++e) {
-        if (e->linear)
+        if (e->rows)
+          run_rows(*e);
+        else if (e->linear)
           eval_linear(e->y, e->width, e->lin_begin, e->lin_end);
         else
           e->block->calc_output(*e->ctx, e->port, e->y);
@@ -267,6 +288,15 @@ class ModelEval {
       }
     return true;
   }
+  // A folded schedule; when some value is not finite, the plain one, which names its origin
+  // (and is the answer if it is finite).
+  bool eval_folded(const std::vector<EvalStep>& folded, const std::vector<EvalStep>& plain) {
+    rows_finite_ = true;
+    run(folded);
+    bool ok = rows_finite_;
+    for (const EvalStep& e : folded) ok = ok && all_finite(e.y, e.width);
+    return ok || eval_some(plain);
+  }
   struct DerivStep {
     const Block* block;
     const Context* ctx;
@@ -275,6 +305,13 @@ class ModelEval {
     int width;  // its states (not read from the block: a cache miss per block in large models)
     bool linear = false;
     int lin_begin = 0, lin_end = 0;
+  };
+  // The zero-crossing functions' blocks, with what their calls need at hand.
+  struct ZcStep {
+    const Block* block;
+    const Context* ctx;
+    int offset;  // its first function in g
+    int flat;
   };
   void run_derivatives(const std::vector<DerivStep>& steps, double* dx) {
     const DerivStep* current = nullptr;
@@ -291,8 +328,14 @@ class ModelEval {
     }
   }
   bool folded() const { return folded_ && held_.empty(); }
+  bool roots_folded() const { return roots_folded_ && held_.empty(); }
   void build_linear_terms();
-  void fold_linear_rhs();  // model_fold.cpp
+  // model_fold.cpp: the RHS and the root function with linear blocks folded into their readers.
+  struct Folding;
+  void fold_linear_rhs();
+  void fold_roots();
+  bool fold_schedule(Folding& f, const std::vector<EvalStep>& steps, std::vector<EvalStep>& out);
+  void coalesce_rows(std::vector<EvalStep>& steps);
   void outputs_not_finite(bool strict, const std::vector<EvalStep>& steps);
   static std::vector<char> needed_outputs(const Model& m,
                                           const std::function<bool(const Block&)>& uses,
@@ -315,8 +358,12 @@ class ModelEval {
   std::vector<int> dx_zero_rows_;
   std::vector<DerivStep> derivs_fold_;
   bool folded_ = false;
+  std::vector<EvalStep> root_fold_;  // the root function's outputs, folded the same way
+  bool roots_folded_ = false;
+  bool rows_finite_ = true;  // run_rows' sums since eval_folded began
   std::vector<LinearTerm> lin_;
   std::vector<DerivStep> derivs_;
+  std::vector<ZcStep> zc_steps_;
   std::vector<std::pair<int, double>> held_;
   std::vector<LoopGroup> loops_;
 };

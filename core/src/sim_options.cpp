@@ -20,7 +20,8 @@ const ParamTable<SimOptions>& sim_option_table() {
           .choice("linear_solver", &S::linear_solver,
                   "Newton's linear solver: dense LU; band LU over the Jacobian's band; sparse: "
                   "KLU over the Jacobian's pattern (which the blocks declare); auto: dense below "
-                  "64 states or above a quarter filled, otherwise band when the band holds at "
+                  "16 states, below 64 unless the band needs under a quarter of its storage, or "
+                  "above a quarter filled, otherwise band when the band holds at "
                   "most 4 times the pattern's entries, sparse when not",
                   {{"auto", LinearSolver::Auto},
                    {"dense", LinearSolver::Dense},

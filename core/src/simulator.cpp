@@ -35,7 +35,10 @@ void Run::choose_linear_solver(const Model& m, IntegratorSettings& is) {
   const double max_entries = static_cast<double>(kMaxLinearEntries);
   LinearSolver kind = opt_.linear_solver;
   if (kind == LinearSolver::Auto) {
-    if ((n < 64 || nnz > 0.25 * dense_size) && (dense_size <= max_entries || !assembled))
+    // Below 64 states dense LU unless the band takes under a quarter of its storage (50
+    // decoupled loops factor 7x faster on the band); below 16 always.
+    const bool small = n < 16 || (n < 64 && 4 * band_storage >= dense_size);
+    if ((small || nnz > 0.25 * dense_size) && (dense_size <= max_entries || !assembled))
       kind = LinearSolver::Dense;
     else if (band_storage <= max_entries &&
              (band_size <= 4 * nnz || (!assembled && 4 * (band.upper + band.lower + 1) <= n)))

@@ -4,6 +4,9 @@
 // (nothing folds across it). Both runs must agree to the solver's tolerance, on random linear
 // diagrams, on a fan-in past the fold's term limit, and where a non-linear block reads a linear
 // output; a non-finite value inside a folded chain is still reported at the block that made it.
+// The root function folds the same way (zero-crossing blocks read linear chains), and the folded
+// schedules are reordered by level: random diagrams mixing linear and switching blocks must
+// give the same events and signals as block-by-block evaluation.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -77,14 +80,36 @@ void expect_same_run(const Twin& twin, const std::vector<std::string>& signals, 
   }
 }
 
+// Wires a random diagram's blocks as they are added: each input from a random earlier output,
+// or (for a block with states) later, from any output: a loop through its states.
+struct RandomWiring {
+  explicit RandomWiring(std::mt19937& r) : rng(r) {}
+  void wire(const std::string& name, const std::vector<std::string>& inputs, bool may_close_loop) {
+    for (const auto& in : inputs) {
+      if (may_close_loop && rng() % 2 == 0)
+        pending.push_back(name + "." + in);
+      else
+        twin.connect(outs[rng() % outs.size()], name + "." + in);
+    }
+    outs.push_back(name + "." + twin.plain.entry(name).block->outputs()[0].name);
+  }
+  Twin finish() {
+    for (const auto& p : pending) twin.connect(outs[rng() % outs.size()], p);
+    return twin;
+  }
+  std::mt19937& rng;
+  Twin twin;
+  std::vector<std::string> outs = {"src.y"};  // the source is added first
+  std::vector<std::string> pending;
+};
+
 // A random linear diagram: a step into gains, sums, lags, integrators, state-space and PID
 // blocks wired at random, with feedback through the blocks that have states.
 Twin random_linear(std::mt19937& rng, int n) {
   std::uniform_real_distribution<double> U(-1.0, 1.0), P(0.5, 2.0);
-  Twin t;
+  RandomWiring w(rng);
+  Twin& t = w.twin;
   t.add("Step", "src", {{"time", 0.1}});
-  std::vector<std::string> outs = {"src.y"};
-  std::vector<std::string> pending;
   for (int i = 0; i < n; ++i) {
     const std::string name = "b" + std::to_string(i);
     std::vector<std::string> inputs;
@@ -121,16 +146,9 @@ Twin random_linear(std::mt19937& rng, int n) {
         inputs = {"r", "y"};
         break;
     }
-    for (const auto& in : inputs) {
-      if (may_close_loop && rng() % 2 == 0)
-        pending.push_back(name + "." + in);  // fed later: a loop through this block's states
-      else
-        t.connect(outs[rng() % outs.size()], name + "." + in);
-    }
-    outs.push_back(name + "." + t.plain.entry(name).block->outputs()[0].name);
+    w.wire(name, inputs, may_close_loop);
   }
-  for (const auto& p : pending) t.connect(outs[rng() % outs.size()], p);
-  return t;
+  return w.finish();
 }
 
 TEST(LinearFold, RandomLinearDiagramsAgreeWithBlockByBlockEvaluation) {
@@ -229,6 +247,113 @@ TEST(LinearFold, ANonFiniteValueInAFoldedChainNamesTheBlockThatMadeIt) {
   o.log = {"x.y"};
   EXPECT_THROW_MSG(simulate(d, o), SolverError,
                    "block \"k\" (type Gain): output \"y\" is NaN or infinite at t = 0.5");
+}
+
+// A random diagram of linear blocks and switching ones (saturation, relay, abs, sign,
+// min/max: most have zero crossings), with feedback through the lags and integrators.
+Twin random_switching(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0), P(0.5, 2.0);
+  RandomWiring w(rng);
+  Twin& t = w.twin;
+  t.add("Sine", "src", {{"amplitude", 2.0}, {"frequency", 3.0}});
+  for (int i = 0; i < n; ++i) {
+    const std::string name = "b" + std::to_string(i);
+    std::vector<std::string> inputs = {"u"};
+    bool may_close_loop = false;
+    switch (rng() % 8) {
+      case 0:
+        t.add("Gain", name, {{"k", U(rng)}});
+        break;
+      case 1:
+        t.add("Sum", name, {{"signs", "+-"}});
+        inputs = {"u1", "u2"};
+        break;
+      case 2:
+        t.add("TransferFunction", name, {{"num", {P(rng)}}, {"den", {0.2, 1.0}}});
+        may_close_loop = true;
+        break;
+      case 3:
+        t.add("Saturation", name, {{"lower", -0.3}, {"upper", 0.4}});
+        break;
+      case 4:
+        t.add("Relay", name, {{"on_point", 0.2}, {"off_point", -0.1}, {"off_value", -1.0}});
+        break;
+      case 5:
+        t.add("Abs", name);
+        break;
+      case 6:
+        t.add("MinMax", name, {{"function", "max"}, {"inputs", 2}});
+        inputs = {"u1", "u2"};
+        break;
+      default:
+        t.add("Integrator", name, {{"x0", {U(rng)}}});
+        may_close_loop = true;
+        break;
+    }
+    w.wire(name, inputs, may_close_loop);
+  }
+  return w.finish();
+}
+
+TEST(LinearFold, RandomSwitchingDiagramsGiveTheSameEventsAsBlockByBlockEvaluation) {
+  std::mt19937 rng(20261222);
+  int compared = 0, with_events = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const Twin t = random_switching(rng, 4 + trial % 12);
+    std::vector<std::string> logged;
+    for (const auto& e : t.plain.entries())
+      logged.push_back(e.name + "." + e.block->outputs()[0].name);
+    const std::string where = "random switching diagram " + std::to_string(trial);
+    SimOptions o = tight_20_samples(2.0);
+    o.log = logged;
+    Result a, b;
+    try {
+      a = simulate(t.plain, o);
+      b = simulate(t.unfolded, o);
+    } catch (const SolverError&) {
+      continue;  // a random loop may chatter or blow up; the point is where it does not
+    }
+    ASSERT_EQ(a.stats.zero_crossings, b.stats.zero_crossings) << where;
+    ASSERT_EQ(a.events.size(), b.events.size()) << where;
+    for (std::size_t i = 0; i < a.events.size(); ++i) {
+      EXPECT_EQ(a.events[i].block, b.events[i].block) << where;
+      EXPECT_NEAR(a.events[i].t, b.events[i].t, 1e-9) << where;
+    }
+    ASSERT_EQ(a.t.size(), b.t.size()) << where;
+    for (const auto& s : logged) {
+      const auto ya = a.column(s), yb = b.column(s);
+      for (std::size_t i = 0; i < ya.size(); ++i)
+        ASSERT_NEAR(ya[i], yb[i], 1e-6 * (1.0 + std::fabs(yb[i])))
+            << where << ": " << s << " at t = " << a.t[i];
+    }
+    ++compared;
+    if (a.stats.zero_crossings > 0) ++with_events;
+  }
+  EXPECT_GE(compared, 25);
+  EXPECT_GE(with_events, 15);
+}
+
+TEST(LinearFold, ANonFiniteValueReadOnlyByTheRootFunctionNamesTheBlockThatMadeIt) {
+  // t -> gain 1e308 -> gain 2 -> relay -> integrator: the gains' outputs feed nothing the
+  // derivatives read (the relay's output is its state), only its zero-crossing functions; the
+  // second one's is infinite past t = 0.8988 (DBL_MAX / 2e308). The folded root function
+  // computes it from t alone; the message still names that gain.
+  Diagram d;
+  d.add("Clock", "t");
+  d.add("Gain", "k1", {{"k", 1e308}});
+  d.add("Gain", "k2", {{"k", 2.0}});
+  d.add("Relay", "relay", {{"on_point", 1e308}, {"off_point", -1.0}});
+  d.add("Integrator", "x");
+  d.connect("t.y", "k1.u");
+  d.connect("k1.y", "k2.u");
+  d.connect("k2.y", "relay.u");
+  d.connect("relay.y", "x.u");
+  SimOptions o;
+  o.t_end = 1.0;
+  o.output_step = 0.25;
+  o.log = {"x.y"};
+  EXPECT_THROW_MSG(simulate(d, o), SolverError, "block \"k2\" (type Gain): output \"y\" is NaN",
+                   "infinite at t = 0.89");
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // structure, band LU chosen automatically for large narrow-band models:
 // - a chain of N first-order lags has the band (upper 0, lower 1) and, solved on it, follows the
 //   closed form (the Erlang CDF) to 1e-6;
-// - band and dense agree to solver tolerance; small or wide-band models stay dense;
+// - band and dense agree to solver tolerance; small or wide-band models stay dense, models of
+//   16 to 63 states take the band when it is under a quarter of the dense matrix;
 // - the start evaluates each output a bounded number of times, whatever the model's size.
 #include <gtest/gtest.h>
 
@@ -90,6 +91,33 @@ TEST(LinearSolver, BandAndDenseAgreeToSolverTolerance) {
   EXPECT_NE(mb.linear_solver.find("band"), std::string::npos);
   for (std::size_t i = 0; i < mb.t.size(); ++i)
     EXPECT_NEAR(mb.column("angle.y")[i], md.column("angle.y")[i], 1e-6);
+}
+
+TEST(LinearSolver, AutoTakesTheBandBelow64StatesWhenItIsFarSmallerThanTheDenseMatrix) {
+  // 12 lags side by side stay dense (below 16 states); 40 take the band (upper 0, lower 0),
+  // and 40 coupled in a ring of feedback (band = the whole matrix) stay dense. Each lag's
+  // step response is 1 - e^-t/tau.
+  auto side_by_side = [](int n) {
+    Diagram d;
+    d.add("Step", "ref", {{"time", 0.0}});
+    for (int i = 0; i < n; ++i) {
+      const std::string name = "lag" + std::to_string(i);
+      d.add("TransferFunction", name, {{"num", {1.0}}, {"den", {0.1 + 0.01 * i, 1.0}}});
+      d.connect("ref.y", name + ".u");
+    }
+    return d;
+  };
+  SimOptions o = options(1.0);
+  o.log = {"lag0.y", "lag11.y"};
+  EXPECT_EQ(simulate(side_by_side(12), o).linear_solver, "dense");
+  const Result r = simulate(side_by_side(40), o);
+  EXPECT_EQ(r.linear_solver, "band (upper 0, lower 0)");
+  for (std::size_t i = 0; i < r.t.size(); i += 10) {
+    EXPECT_NEAR(r.at("lag0.y", r.t[i]), 1 - std::exp(-r.t[i] / 0.1), 1e-6);
+    EXPECT_NEAR(r.at("lag11.y", r.t[i]), 1 - std::exp(-r.t[i] / 0.21), 1e-6);
+  }
+  o.log = {"lag40.y"};
+  EXPECT_EQ(simulate(lag_chain(40, 0.05, true), o).linear_solver, "dense");
 }
 
 TEST(LinearSolver, AutoChoosesSparseWhenTheBandIsWideButThePatternIsNot) {
