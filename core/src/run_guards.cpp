@@ -37,7 +37,8 @@ void NonFinite::raise() const {
 // --- StopPoll ---
 
 StopPoll::StopPoll(const SimOptions& o) : opt_(o) {
-  watch_ = opt_.timeout > 0 || static_cast<bool>(opt_.interrupt);
+  timed_ = opt_.timeout > 0;
+  watch_ = timed_ || static_cast<bool>(opt_.interrupt);
   last_poll_ = Clock::now();
   if (opt_.timeout > 0)  // beyond ~3 years: no deadline (and no overflow of the clock's type)
     deadline_ = opt_.timeout < 1e8 ? last_poll_ + std::chrono::duration_cast<Clock::duration>(

@@ -74,9 +74,9 @@ class StopPoll {
   bool in_rhs(double t) {
     return watch_ && (stop_ != Stop::None || (++polls_ >= stride_ && poll_in_rhs(t)));
   }
-  // Once per solver call: throws when the run must stop.
+  // Once per solver call: throws when the run must stop (the clock is read for a timeout only).
   void check(double t) {
-    if (watch_ && check_stop(t, Clock::now())) raise();
+    if (watch_ && check_stop(t, timed_ ? Clock::now() : Clock::time_point{})) raise();
   }
   // After a solver call that failed: throws if the right-hand side had tripped, stopping where
   // the solution is (t_reached).
@@ -95,6 +95,7 @@ class StopPoll {
 
   const SimOptions& opt_;
   bool watch_ = false;  // an interrupt callback or a timeout is set
+  bool timed_ = false;  // a timeout is set
   Stop stop_ = Stop::None;
   double stop_time_ = 0;
   Clock::time_point deadline_ = Clock::time_point::max();

@@ -121,9 +121,12 @@ void Run::loop() {
   // One internal step per call when blocks need every accepted step (or the user logs them);
   // otherwise CVODE's normal mode, which interpolates to each output time itself.
   const bool one_step = log_.every_step() || !ev_.model().hook_blocks().empty();
+  // The next time event, asked once per step where everything is consistent (after the step
+  // hooks, which may move it) and again after an instant.
+  double next = instant_.next_event_time();
   while (t < t_end) {
     stop_.check(t);
-    if (instant_.due_now(t)) {  // scheduled "now" by a handler of another event
+    if (instant_.due(next, t)) {  // scheduled "now" by a handler of another event
       ev_.changed = false;
       ev_.restart = false;
       instant_.handle(t, nullptr);
@@ -131,8 +134,9 @@ void Run::loop() {
       zeno_.check(t, instant_.crossings_fired());
       run_step_hooks();
       if (ev_.restart) integ_->reinit(t, ev_.x.data());
+      next = instant_.next_event_time();
     }
-    const double t_stop = std::min(t_end, instant_.next_event_time());
+    const double t_stop = std::min(t_end, next);
     if (!(t_stop > t))
       throw SolverError("internal: an event at t = " + fmt_time(t_stop) + " was not handled", "",
                         t);
@@ -158,19 +162,17 @@ void Run::loop() {
     const bool root = outcome == CvodeIntegrator::Outcome::Root;
     const bool stop = outcome == CvodeIntegrator::Outcome::StopTime;  // also at t_end
     // Between events only what the log, the next event time and the step hooks read; at events
-    // everything. Hooks may move the next event: asked again after them.
+    // everything. Hooks may move the next event: it is asked after them.
     bool due = root || stop;
-    if (due) {
+    if (due)
       ev_.eval_outputs(true);
-    } else {
+    else
       ev_.eval_accepted_outputs();
-      due = instant_.due_now(t_new);
-      if (due) ev_.eval_outputs(true);
-    }
     run_step_hooks();
-    if (one_step && !due && instant_.due_now(t_new)) {
-      due = true;
-      ev_.eval_outputs(true);
+    if (!due) {
+      next = instant_.next_event_time();
+      due = instant_.due(next, t_new);
+      if (due) ev_.eval_outputs(true);
     }
 
     // An event instant: see the order of operations in blocksim/simulator.hpp.
@@ -189,7 +191,9 @@ void Run::loop() {
       run_step_hooks();  // hooks see the post-event values too: a jump is two points at t_new
       // Only observers' events (quiet_events): the solution is smooth there, go on.
       if (t_new < t_end && ev_.restart) integ_->reinit(t_new, ev_.x.data());
-    } else {
+    }
+    if (due) next = instant_.next_event_time();
+    if (!event) {
       guards_.stall(t_new, integ_->last_step(), steps - steps_, result_.events,
                     ev_.nonfinite.last());
     }

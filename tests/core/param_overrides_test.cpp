@@ -6,8 +6,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <vector>
 
 #include "blocksim/diagram_file.hpp"
 #include "blocksim/rebind.hpp"
@@ -20,11 +22,20 @@ using namespace blocksim;
 namespace {
 
 // A CSV table for FromTable's "file" (t and one signal), one per test process: ctest runs the
-// tests of this file side by side, and each rewrites it.
+// tests of this file side by side, and each rewrites it. Removed when the process exits.
 std::string table_csv(const std::string& name) {
+  struct RemovedAtExit {
+    std::vector<std::string> paths;
+    ~RemovedAtExit() {
+      for (const auto& p : paths) std::filesystem::remove(p);
+    }
+  };
+  static RemovedAtExit written;
   const std::string path =
       (std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name)).string();
   std::ofstream(path) << "t,y\n0,0\n1,2\n";
+  if (std::find(written.paths.begin(), written.paths.end(), path) == written.paths.end())
+    written.paths.push_back(path);
   return path;
 }
 
