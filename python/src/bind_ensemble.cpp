@@ -3,6 +3,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <memory>
 
 #include "bindings.hpp"
@@ -138,14 +139,22 @@ void bind_ensemble(py::module_& m) {
           s.step = parse_options(StepSpec::table(),
                                  spec.contains("step") ? py::dict(spec["step"]) : py::dict(),
                                  "step metric option");
+        // Ctrl-C on the main thread returns the cases done, also when it lands inside the
+        // progress callback (a tqdm bar runs Python there after every case).
+        auto ctrl_c = std::make_shared<std::atomic<bool>>(false);
         if (!progress.is_none())
-          s.progress = [progress](std::size_t done, std::size_t total, std::size_t) {
+          s.progress = [progress, ctrl_c](std::size_t done, std::size_t total, std::size_t) {
             py::gil_scoped_acquire gil;
-            progress(done, total);
+            try {
+              progress(done, total);
+            } catch (py::error_already_set& e) {
+              if (!e.matches(PyExc_KeyboardInterrupt)) throw;
+              *ctrl_c = true;
+            }
           };
         EnsembleResult r;
         run_watched(f.options, [&](const SimOptions& o) {
-          s.interrupt = o.interrupt;  // Ctrl-C on the main thread: the cases done are returned
+          s.interrupt = [&o, ctrl_c] { return *ctrl_c || (o.interrupt && o.interrupt()); };
           r = run_ensemble(f, cases, s);
         });
         return result_dict(r);

@@ -7,7 +7,6 @@
 """
 import os
 import signal
-import threading
 import warnings
 
 import numpy as np
@@ -145,17 +144,26 @@ def test_a_diagram_built_in_python_sweeps_block_parameters():
 
 
 def test_ctrl_c_returns_the_cases_done():
-    timer = threading.Timer(0.7, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
+    # Ctrl-C once 40 cases are done (sent from the progress callback, which the ensemble calls
+    # every few ms with the count so far: whatever the machine's speed), with Python's own
+    # SIGINT handler installed for the test.
+    sent = []
+
+    def ctrl_c_at_40(done, total):
+        if done >= 40 and not sent:
+            sent.append(done)
+            os.kill(os.getpid(), signal.SIGINT)
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         with pytest.warns(RuntimeWarning, match="interrupted"):
-            r = blocksim.sweep(E1, {"Kp": np.linspace(12, 22, 20000)}, **STEP, workers=1,
-                               progress=False)
+            r = blocksim.sweep(E1, {"Kp": np.linspace(12, 22, 2000)}, **STEP, workers=1,
+                               progress=ctrl_c_at_40)
     finally:
-        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     status = r.table["status"]
     assert r.interrupted
-    assert (status == "ok").sum() > 0 and (status == "not run").sum() > 0
+    assert 40 <= (status == "ok").sum() < 2000 and (status == "not run").sum() > 0
     first = int(np.flatnonzero(status == "ok")[0])
     m = blocksim.stepinfo(E1, "motor.y", 1, derivative="motor.dy",
                           params={"Kp": r.table.loc[first, "Kp"]})
