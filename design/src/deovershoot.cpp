@@ -32,13 +32,16 @@ const ParamTable<DeovershootOptions>& DeovershootOptions::table() {
           .string("smc_name", &O::smc_name, "name of the SMC block (made unique when taken)")
           .number("dead_time", &O::dead_time, "s", "subtracted from the peak time in eq. (3)")
           .number("settling_ratio", &O::settling_ratio, "",
-                  "target 2 % settling time of the sliding dynamics / the PID loop's")
+                  "target 2 % settling time of the sliding dynamics / the PID loop's",
+                  check::positive())
           .number("disturbance_fraction", &O::disturbance_fraction, "",
-                  "bound V on the unknown input / the step; rho = 1.1 V")
+                  "bound V on the unknown input / the step; rho = 1.1 V", check::nonnegative())
           .number("boundary", &O::boundary, "",
-                  "boundary layer width in S (automatic: boundary_fraction * lambda * abs(step))")
+                  "boundary layer width in S (0: the ideal sign; auto: boundary_fraction * "
+                  "lambda * abs(step))",
+                  check::automatic(check::nonnegative()))
           .number("boundary_fraction", &O::boundary_fraction, "",
-                  "error bound in the layer / the step, when boundary is not given")
+                  "error bound in the layer / the step, when boundary is auto", check::positive())
           .boolean("fit", &O::fit, "also fit (zeta, w_n) by least squares, for the report");
   return t;
 }
@@ -69,15 +72,8 @@ DiagramFile deovershoot(const DiagramFile& f, const std::string& reference_block
     throw ParamError(
         "reference", "block \"" + reference_block + "\" is a " + ref.type + ", not a Step",
         "deovershoot needs the loop's step reference: its final - initial is the step");
-  if (!(o.settling_ratio > 0) || !std::isfinite(o.settling_ratio))
-    throw ParamError("settling_ratio", "must be > 0, got " + num(o.settling_ratio));
-  if (!(o.disturbance_fraction >= 0) || !std::isfinite(o.disturbance_fraction))
-    throw ParamError("disturbance_fraction", "must be >= 0, got " + num(o.disturbance_fraction));
-  const bool auto_boundary = std::isnan(o.boundary);
-  if (!auto_boundary && (!(o.boundary >= 0) || !std::isfinite(o.boundary)))
-    throw ParamError("boundary", "must be >= 0 (0: the ideal sign), got " + num(o.boundary));
-  if (auto_boundary && (!(o.boundary_fraction > 0) || !std::isfinite(o.boundary_fraction)))
-    throw ParamError("boundary_fraction", "must be > 0, got " + num(o.boundary_fraction));
+  DeovershootOptions::table().check(o);  // options set from C++ too
+  const bool auto_boundary = o.boundary == kAutomatic;
   if (!is_valid_block_name(o.smc_name))
     throw ParamError("smc_name", "\"" + o.smc_name + "\" is not a valid block name",
                      "letters, digits and _, not starting with a digit");

@@ -99,8 +99,8 @@ def deovershoot(diagram: Diagram | Mapping | str | os.PathLike, reference: str, 
     ``reference`` is the loop's Step block, ``output`` its output signal. Options (all
     optional, DEOVERSHOOT_OPTIONS): output_derivative (a signal carrying the output's
     derivative), loop_input (the loop's reference input, when the Step drives several),
-    smc_name, dead_time, settling_ratio (0.8), disturbance_fraction (1.0), boundary (None:
-    automatic), boundary_fraction (0.005), fit (True). Returns (the new diagram, the report:
+    smc_name, dead_time, settling_ratio (0.8), disturbance_fraction (1.0), boundary ("auto" or
+    None: automatic), boundary_fraction (0.005), fit (True). Returns (the new diagram, the report:
     before/after metrics, the identified model, the least-squares fit, the design). The new
     diagram is a dict (JSON) that ``blocksim.load`` takes, or, when the diagram has Python
     blocks (which JSON cannot hold), a ``blocksim.Diagram``. With ``out`` the new diagram is

@@ -55,7 +55,18 @@ TEST(DesignOptions, TablesParseAndDefault) {
                    "\"band_2\"");
   const DeovershootOptions o = DeovershootOptions::table().parse({{"boundary", 0.01}});
   EXPECT_EQ(o.boundary, 0.01);
-  EXPECT_TRUE(std::isnan(DeovershootOptions{}.boundary));  // unset: automatic
+  EXPECT_EQ(DeovershootOptions{}.boundary, kAutomatic);  // unset: automatic
+  EXPECT_EQ(DeovershootOptions::table().parse({{"boundary", "auto"}}).boundary, kAutomatic);
+  EXPECT_THROW_MSG(DeovershootOptions::table().parse({{"boundary", -0.1}}), ParamError,
+                   "\"boundary\"", "must be >= 0");
+  // Values set from C++ are checked by the same rows: deovershoot() refuses them by name.
+  DeovershootOptions bad;
+  bad.boundary_fraction = 0.0;
+  EXPECT_THROW_MSG(DeovershootOptions::table().check(bad), ParamError, "\"boundary_fraction\"",
+                   "must be > 0, got 0");
+  bad = DeovershootOptions{};
+  bad.disturbance_fraction = std::nan("");
+  EXPECT_THROW_MSG(DeovershootOptions::table().check(bad), ParamError, "\"disturbance_fraction\"");
   EXPECT_TRUE(IdentifyOptions::table().parse({{"fit_delay", true}}).fit_delay);
   // Flags: underscores become dashes; a boolean that defaults to true is a --no- flag.
   const Json d = DeovershootOptions::table().to_json(DeovershootOptions{});

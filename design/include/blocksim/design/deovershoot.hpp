@@ -34,9 +34,10 @@ struct DeovershootOptions {
   // V = disturbance_fraction * |step|, rho = 1.1 V. rho of the order of the step lets the SMC's
   // output start with the same kick as the step itself (u = y + rho outside the layer).
   double disturbance_fraction = 1.0;
-  // Boundary layer width in S; NaN (unset, the default): boundary_fraction * lambda * |step|, so
-  // that the error bound in the layer (boundary / lambda) is boundary_fraction of the step.
-  double boundary = std::numeric_limits<double>::quiet_NaN();
+  // Boundary layer width in S; kAutomatic ("auto", the default): boundary_fraction * lambda *
+  // |step|, so that the error bound in the layer (boundary / lambda) is boundary_fraction of the
+  // step.
+  double boundary = kAutomatic;
   double boundary_fraction = 0.005;
   bool fit = true;  // also fit (zeta, w_n) by least squares on the response (for the report)
   static const ParamTable<DeovershootOptions>& table();
