@@ -2,8 +2,12 @@
 # ccache, so that the wheel's compile of the engine (build-python/, by scikit-build-core) and the
 # C++ build (build/) share objects instead of compiling everything twice. CCACHE_BASEDIR makes
 # the cached commands relative to the repository, so that the two build folders match.
+# CCACHE_NOHASHDIR: objects with debug line tables (the ASan+UBSan build) are shared between
+# clones too (ccache hashes the working folder into them otherwise: a fresh clone recompiled
+# that build, 13 of CI's 25 minutes); their stack traces name files relative to the repository.
 if command -v ccache > /dev/null; then
   export CCACHE_BASEDIR=$PWD
+  export CCACHE_NOHASHDIR=true
   export CCACHE_MAXSIZE=${CCACHE_MAXSIZE:-4G}
   export CMAKE_C_COMPILER_LAUNCHER=ccache CMAKE_CXX_COMPILER_LAUNCHER=ccache
 fi
