@@ -4,7 +4,8 @@
 # the cached commands relative to the repository, so that the two build folders match.
 # CCACHE_NOHASHDIR: objects with debug line tables (the ASan+UBSan build) are shared between
 # clones too (ccache hashes the working folder into them otherwise: a fresh clone recompiled
-# that build, 13 of CI's 25 minutes); their stack traces name files relative to the repository.
+# that build, 13 of CI's 25 minutes); a sanitizer's stack trace may then name the folder of the
+# clone that compiled the object.
 if command -v ccache > /dev/null; then
   export CCACHE_BASEDIR=$PWD
   export CCACHE_NOHASHDIR=true
